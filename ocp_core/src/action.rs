@@ -1,0 +1,212 @@
+//! Discrete action models `x⁺ = f(x, u)`, `ℓ(x, u)` and their data (the model/data split).
+
+use crate::error::{check_finite, check_len, Location, OcpError, Result};
+use crate::linalg::{DMatrix, DVector};
+use crate::state::StateManifold;
+use std::any::Any;
+use std::sync::Arc;
+
+/// Every numerical buffer of one node, allocated once by [`ActionModel::create_data`].
+///
+/// After `calc`: `cost = ℓ(x, u)` and `xnext = f(x, u)`. After `calc_diff`: the linearisation
+/// `δx⁺ ≈ Fx·δx + Fu·δu` (tangent spaces) and the quadratic model of the cost,
+/// `ℓ(x ⊕ δx, u + δu) ≈ ℓ + Lxᵀδx + Luᵀδu + ½δxᵀLxx δx + δxᵀLxu δu + ½δuᵀLuu δu`.
+#[derive(Debug)]
+pub struct ActionData {
+    /// `ℓ(x, u)`.
+    pub cost: f64,
+    /// `f(x, u)`, size `nx`.
+    pub xnext: DVector<f64>,
+    /// `∂f/∂x`, `ndx × ndx`.
+    pub fx: DMatrix<f64>,
+    /// `∂f/∂u`, `ndx × nu`.
+    pub fu: DMatrix<f64>,
+    /// `∂ℓ/∂x`, size `ndx`.
+    pub lx: DVector<f64>,
+    /// `∂ℓ/∂u`, size `nu`.
+    pub lu: DVector<f64>,
+    /// `∂²ℓ/∂x²`, `ndx × ndx`.
+    pub lxx: DMatrix<f64>,
+    /// `∂²ℓ/∂x∂u`, `ndx × nu`.
+    pub lxu: DMatrix<f64>,
+    /// `∂²ℓ/∂u²`, `nu × nu`.
+    pub luu: DMatrix<f64>,
+    /// Model-specific workspace (sub-model datas, cached intermediate values); see
+    /// [`workspace`].
+    pub workspace: Option<Box<dyn Any + Send + Sync>>,
+}
+
+impl ActionData {
+    /// Zeroed buffers for a node with state sizes `(nx, ndx)` and `nu` controls.
+    pub fn new(nx: usize, ndx: usize, nu: usize) -> Self {
+        Self {
+            cost: 0.0,
+            xnext: DVector::zeros(nx),
+            fx: DMatrix::zeros(ndx, ndx),
+            fu: DMatrix::zeros(ndx, nu),
+            lx: DVector::zeros(ndx),
+            lu: DVector::zeros(nu),
+            lxx: DMatrix::zeros(ndx, ndx),
+            lxu: DMatrix::zeros(ndx, nu),
+            luu: DMatrix::zeros(nu, nu),
+            workspace: None,
+        }
+    }
+    /// Buffers sized for `model`.
+    pub fn for_model(model: &dyn ActionModel) -> Self {
+        let s = model.state();
+        Self::new(s.nx(), s.ndx(), model.nu())
+    }
+    /// Attaches a model-specific workspace.
+    pub fn with_workspace<W: Any + Send + Sync>(mut self, w: W) -> Self {
+        self.workspace = Some(Box::new(w));
+        self
+    }
+    /// Number of controls these buffers were sized for.
+    pub fn nu(&self) -> usize {
+        self.lu.len()
+    }
+    /// The first non-finite entry among the cost, `xnext` and all derivative blocks, named.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let blocks: [(&'static str, &[f64]); 9] = [
+            ("xnext", self.xnext.as_slice()),
+            ("Fx", self.fx.as_slice()),
+            ("Fu", self.fu.as_slice()),
+            ("Lx", self.lx.as_slice()),
+            ("Lu", self.lu.as_slice()),
+            ("Lxx", self.lxx.as_slice()),
+            ("Lxu", self.lxu.as_slice()),
+            ("Luu", self.luu.as_slice()),
+            ("cost", std::slice::from_ref(&self.cost)),
+        ];
+        blocks.iter().find(|(_, v)| v.iter().any(|a| !a.is_finite())).map(|(n, _)| *n)
+    }
+}
+
+/// The model-specific workspace of a data, downcast to its concrete type.
+///
+/// Takes the `workspace` field (not the whole data) so the other buffers stay borrowable:
+/// `let ws = workspace::<MyWs>(&mut data.workspace); data.fx[(0, 0)] = ws.a;`.
+///
+/// # Panics
+/// If the data was not created by the model using it (a programming error inside a model,
+/// never reachable through [`crate::ShootingProblem`], which pairs every node with its own data).
+pub fn workspace<W: Any>(w: &mut Option<Box<dyn Any + Send + Sync>>) -> &mut W {
+    w.as_mut()
+        .and_then(|b| b.downcast_mut::<W>())
+        .expect("action data was not created by this model (workspace type mismatch)")
+}
+
+/// Box bounds `u_lb ≤ u ≤ u_ub` on the controls of a node (infinite entries mean unbounded).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlBounds {
+    lb: DVector<f64>,
+    ub: DVector<f64>,
+}
+
+impl ControlBounds {
+    /// Validated bounds: same size, no NaN, `lb ≤ ub` componentwise.
+    pub fn new(lb: DVector<f64>, ub: DVector<f64>) -> Result<Self> {
+        let loc = Location::Item("control bounds");
+        check_len("u_ub", loc.clone(), ub.as_slice(), lb.len())?;
+        for i in 0..lb.len() {
+            if lb[i].is_nan() || ub[i].is_nan() {
+                return Err(OcpError::NonFinite { what: "control bound", location: loc, index: i, value: f64::NAN });
+            }
+            if lb[i] > ub[i] {
+                return Err(OcpError::InfeasibleBounds { location: loc, index: i, lb: lb[i], ub: ub[i] });
+            }
+        }
+        Ok(Self { lb, ub })
+    }
+    /// `|u_i| ≤ limit` for all `nu` components.
+    pub fn symmetric(nu: usize, limit: f64) -> Result<Self> {
+        Self::new(DVector::from_element(nu, -limit), DVector::from_element(nu, limit))
+    }
+    /// Lower bounds.
+    pub fn lb(&self) -> &DVector<f64> {
+        &self.lb
+    }
+    /// Upper bounds.
+    pub fn ub(&self) -> &DVector<f64> {
+        &self.ub
+    }
+    /// Number of bounded controls.
+    pub fn len(&self) -> usize {
+        self.lb.len()
+    }
+    /// True for bounds on zero controls.
+    pub fn is_empty(&self) -> bool {
+        self.lb.is_empty()
+    }
+    /// True if any bound is finite.
+    pub fn is_active(&self) -> bool {
+        self.lb.iter().chain(self.ub.iter()).any(|b| b.is_finite())
+    }
+    /// `u ← clamp(u, lb, ub)`.
+    pub fn clamp(&self, u: &mut [f64]) {
+        for (i, ui) in u.iter_mut().enumerate() {
+            *ui = ui.clamp(self.lb[i], self.ub[i]);
+        }
+    }
+}
+
+const ZERO_CONTROLS: [f64; 64] = [0.0; 64];
+
+/// A discrete node of an optimal control problem: dynamics `x⁺ = f(x, u)` on a state manifold and
+/// a stage cost `ℓ(x, u)`. The model only describes (dimensions, weights, references, bounds);
+/// all buffers live in the [`ActionData`] it creates. Object-safe: problems hold
+/// `Arc<dyn ActionModel>` and mix model types and control sizes along one horizon.
+///
+/// Contract: `calc_diff` is called right after `calc` at the same `(x, u)` and may reuse what
+/// `calc` cached in the data. Sizes are validated by the caller ([`crate::ShootingProblem`],
+/// the derivative checker); models may assume `x.len() == nx` and `u.len() == nu`.
+pub trait ActionModel: Send + Sync {
+    /// The state manifold of `x` (and of `x⁺`).
+    fn state(&self) -> &Arc<dyn StateManifold>;
+    /// Number of controls.
+    fn nu(&self) -> usize;
+    /// Control bounds, used by the box solvers; `None` when unbounded.
+    fn control_bounds(&self) -> Option<&ControlBounds> {
+        None
+    }
+    /// Short name for reports and error messages.
+    fn name(&self) -> &str {
+        "action model"
+    }
+    /// Allocates every buffer this model needs.
+    fn create_data(&self) -> ActionData;
+    /// Evaluates `cost = ℓ(x, u)` and `xnext = f(x, u)`.
+    fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]);
+    /// Evaluates `Fx, Fu, Lx, Lu, Lxx, Lxu, Luu` at `(x, u)`.
+    fn calc_diff(&self, data: &mut ActionData, x: &[f64], u: &[f64]);
+    /// Terminal evaluation `cost = ℓ_T(x)`; the default is the running cost at `u = 0` and
+    /// `xnext = x` (a terminal node has no dynamics).
+    fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
+        with_zero_controls(self.nu(), |u| self.calc(data, x, u));
+        data.xnext.as_mut_slice().copy_from_slice(x);
+    }
+    /// Terminal derivatives `Lx, Lxx` (the default: the running ones at `u = 0`).
+    fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
+        with_zero_controls(self.nu(), |u| self.calc_diff(data, x, u));
+    }
+}
+
+pub(crate) fn with_zero_controls(nu: usize, f: impl FnOnce(&[f64])) {
+    if nu <= ZERO_CONTROLS.len() {
+        f(&ZERO_CONTROLS[..nu]);
+    } else {
+        f(&vec![0.0; nu]);
+    }
+}
+
+/// Validates `(x, u)` against a model: sizes and finiteness, with `location` in the message.
+pub fn check_point(model: &dyn ActionModel, location: Location, x: &[f64], u: Option<&[f64]>) -> Result<()> {
+    check_len("x", location.clone(), x, model.state().nx())?;
+    check_finite("x", location.clone(), x)?;
+    if let Some(u) = u {
+        check_len("u", location.clone(), u, model.nu())?;
+        check_finite("u", location, u)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,177 @@
+//! Finite-difference check of an action model's derivatives.
+
+use super::{BlockReport, CheckOptions, CheckReport};
+use crate::action::{check_point, ActionData, ActionModel};
+use crate::error::{Location, Result};
+use crate::linalg::{mview_mut, AssignOp, DMatrix, DVector};
+
+fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, a| m.max(a.abs()))
+}
+
+/// Numeric estimates accumulated column by column.
+struct Estimates {
+    fx: DMatrix<f64>,
+    fu: DMatrix<f64>,
+    lx: DVector<f64>,
+    lu: DVector<f64>,
+    lxx: DMatrix<f64>,
+    lxu: DMatrix<f64>,
+    luu: DMatrix<f64>,
+}
+
+/// Checks `Fx, Fu, Lx, Lu` (and `Lxx, Lxu, Luu` when `options.check_hessians`) of a running
+/// model at `(x, u)` against central finite differences on the state manifold.
+///
+/// Columns of `Fx` are `[f(x ⊕ h eⱼ) ⊖ f(x ⊕ −h eⱼ)] / 2h` measured from `f(x)`; Hessian columns
+/// difference the analytic gradient pulled back to the tangent space at `x`
+/// (`J_int,dx(x, ±h eⱼ)ᵀ · Lx(x ⊕ ±h eⱼ)`), which is exact on manifolds. Sizes and finiteness of
+/// `x` and `u` are validated first.
+pub fn check_action_model(
+    model: &dyn ActionModel,
+    x: &[f64],
+    u: &[f64],
+    options: &CheckOptions,
+) -> Result<CheckReport> {
+    check_point(model, Location::Item("the checked point"), x, Some(u))?;
+    Ok(check(model, x, Some(u), options))
+}
+
+/// Checks `Lx` (and `Lxx`) of a model used as a terminal node (`calc_terminal`,
+/// `calc_diff_terminal`) at `x`.
+pub fn check_terminal_model(model: &dyn ActionModel, x: &[f64], options: &CheckOptions) -> Result<CheckReport> {
+    check_point(model, Location::Item("the checked point"), x, None)?;
+    Ok(check(model, x, None, options))
+}
+
+fn eval(model: &dyn ActionModel, d: &mut ActionData, x: &[f64], u: Option<&[f64]>, diff: bool) {
+    match u {
+        Some(u) => {
+            model.calc(d, x, u);
+            if diff {
+                model.calc_diff(d, x, u);
+            }
+        }
+        None => {
+            model.calc_terminal(d, x);
+            if diff {
+                model.calc_diff_terminal(d, x);
+            }
+        }
+    }
+}
+
+fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptions) -> CheckReport {
+    let state = model.state().clone();
+    let (nx, ndx) = (state.nx(), state.ndx());
+    let nu = if u.is_some() { model.nu() } else { 0 };
+    let mut d0 = model.create_data();
+    let mut dp = model.create_data();
+    let mut dm = model.create_data();
+    eval(model, &mut d0, x, u, true);
+
+    let hx = opt.step * inf_norm(x).max(1.0);
+    let mut est = Estimates {
+        fx: DMatrix::zeros(ndx, ndx),
+        fu: DMatrix::zeros(ndx, nu),
+        lx: DVector::zeros(ndx),
+        lu: DVector::zeros(nu),
+        lxx: DMatrix::zeros(ndx, ndx),
+        lxu: DMatrix::zeros(ndx, nu),
+        luu: DMatrix::zeros(nu, nu),
+    };
+    let (mut xp, mut xm) = (vec![0.0; nx], vec![0.0; nx]);
+    let mut dx = vec![0.0; ndx];
+    let (mut tp, mut tm) = (vec![0.0; ndx], vec![0.0; ndx]);
+    let mut jint = DMatrix::zeros(ndx, ndx);
+    let (mut gp, mut gm) = (DVector::zeros(ndx), DVector::zeros(ndx));
+    let mut f_scale_x = 0.0f64;
+    for j in 0..ndx {
+        dx.iter_mut().for_each(|a| *a = 0.0);
+        dx[j] = hx;
+        state.integrate(x, &dx, &mut xp);
+        // pull-back of the gradient at x ⊕ h eⱼ: J_int,dx(x, h eⱼ)ᵀ Lx(x ⊕ h eⱼ)
+        eval(model, &mut dp, &xp, u, opt.check_hessians);
+        if opt.check_hessians {
+            state.jintegrate(x, &dx, None, Some(mview_mut(&mut jint)), AssignOp::Set);
+            gp.gemv_tr(1.0, &jint, &dp.lx, 0.0);
+        }
+        dx[j] = -hx;
+        state.integrate(x, &dx, &mut xm);
+        eval(model, &mut dm, &xm, u, opt.check_hessians);
+        if opt.check_hessians {
+            state.jintegrate(x, &dx, None, Some(mview_mut(&mut jint)), AssignOp::Set);
+            gm.gemv_tr(1.0, &jint, &dm.lx, 0.0);
+        }
+        if u.is_some() {
+            state.diff(d0.xnext.as_slice(), dp.xnext.as_slice(), &mut tp);
+            state.diff(d0.xnext.as_slice(), dm.xnext.as_slice(), &mut tm);
+            for i in 0..ndx {
+                est.fx[(i, j)] = (tp[i] - tm[i]) / (2.0 * hx);
+            }
+            f_scale_x = f_scale_x.max(inf_norm(dp.xnext.as_slice()));
+        }
+        est.lx[j] = (dp.cost - dm.cost) / (2.0 * hx);
+        if opt.check_hessians {
+            for i in 0..ndx {
+                est.lxx[(i, j)] = (gp[i] - gm[i]) / (2.0 * hx);
+            }
+        }
+    }
+    let mut blocks = Vec::new();
+    let tol = |h: f64, block: &[f64], f: f64| opt.tolerance(h, inf_norm(block), f);
+    let cost_scale = d0.cost.abs();
+    if let Some(u) = u {
+        let hu = opt.step * inf_norm(u).max(1.0);
+        let (mut up, mut um) = (u.to_vec(), u.to_vec());
+        let mut f_scale_u = 0.0f64;
+        for j in 0..nu {
+            up.copy_from_slice(u);
+            um.copy_from_slice(u);
+            up[j] += hu;
+            um[j] -= hu;
+            eval(model, &mut dp, x, Some(&up), opt.check_hessians);
+            eval(model, &mut dm, x, Some(&um), opt.check_hessians);
+            state.diff(d0.xnext.as_slice(), dp.xnext.as_slice(), &mut tp);
+            state.diff(d0.xnext.as_slice(), dm.xnext.as_slice(), &mut tm);
+            for i in 0..ndx {
+                est.fu[(i, j)] = (tp[i] - tm[i]) / (2.0 * hu);
+            }
+            f_scale_u = f_scale_u.max(inf_norm(dp.xnext.as_slice()));
+            est.lu[j] = (dp.cost - dm.cost) / (2.0 * hu);
+            if opt.check_hessians {
+                for i in 0..nu {
+                    est.luu[(i, j)] = (dp.lu[i] - dm.lu[i]) / (2.0 * hu);
+                }
+                for i in 0..ndx {
+                    est.lxu[(i, j)] = (dp.lx[i] - dm.lx[i]) / (2.0 * hu);
+                }
+            }
+        }
+        let t = tol(hx, d0.fx.as_slice(), f_scale_x);
+        blocks.push(BlockReport::compare("Fx", ndx, ndx, d0.fx.as_slice(), est.fx.as_slice(), t));
+        let t = tol(hu, d0.fu.as_slice(), f_scale_u);
+        blocks.push(BlockReport::compare("Fu", ndx, nu, d0.fu.as_slice(), est.fu.as_slice(), t));
+    }
+    let t = tol(hx, d0.lx.as_slice(), cost_scale);
+    blocks.push(BlockReport::compare("Lx", ndx, 1, d0.lx.as_slice(), est.lx.as_slice(), t));
+    if let Some(u) = u {
+        let hu = opt.step * inf_norm(u).max(1.0);
+        let t = tol(hu, d0.lu.as_slice(), cost_scale);
+        blocks.push(BlockReport::compare("Lu", nu, 1, d0.lu.as_slice(), est.lu.as_slice(), t));
+    }
+    if opt.check_hessians {
+        let g_scale = inf_norm(d0.lx.as_slice());
+        let t = tol(hx, d0.lxx.as_slice(), g_scale);
+        blocks.push(BlockReport::compare("Lxx", ndx, ndx, d0.lxx.as_slice(), est.lxx.as_slice(), t));
+        if let Some(u) = u {
+            let hu = opt.step * inf_norm(u).max(1.0);
+            let t = tol(hu, d0.lxu.as_slice(), g_scale);
+            blocks.push(BlockReport::compare("Lxu", ndx, nu, d0.lxu.as_slice(), est.lxu.as_slice(), t));
+            let t = tol(hu, d0.luu.as_slice(), inf_norm(d0.lu.as_slice()));
+            blocks.push(BlockReport::compare("Luu", nu, nu, d0.luu.as_slice(), est.luu.as_slice(), t));
+        }
+    }
+    let subject = if u.is_some() { model.name().to_string() } else { format!("{} (terminal)", model.name()) };
+    CheckReport { subject, blocks }
+}

@@ -1,0 +1,107 @@
+//! Typed errors returned on bad user input.
+
+use std::fmt;
+
+/// Where in a problem an error was found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Location {
+    /// The initial state `x0`.
+    InitialState,
+    /// Running node `k` (0-based).
+    Node(usize),
+    /// The terminal node.
+    Terminal,
+    /// A model or object outside a problem, named by its kind.
+    Item(&'static str),
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Location::InitialState => write!(f, "the initial state x0"),
+            Location::Node(k) => write!(f, "running node {k}"),
+            Location::Terminal => write!(f, "the terminal node"),
+            Location::Item(name) => write!(f, "{name}"),
+        }
+    }
+}
+
+/// Errors of the framework. Every variant names what was wrong and where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OcpError {
+    /// A vector or matrix has the wrong size.
+    #[error("{what} of {location} has size {found}, expected {expected}")]
+    Dimension {
+        /// What was measured (`"x"`, `"u"`, `"nx"`, …).
+        what: &'static str,
+        /// Where.
+        location: Location,
+        /// The expected size.
+        expected: usize,
+        /// The size found.
+        found: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("{what} of {location} is not finite (entry {index} = {value})")]
+    NonFinite {
+        /// What was checked.
+        what: &'static str,
+        /// Where.
+        location: Location,
+        /// First offending entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A shooting problem was built without running nodes.
+    #[error("empty horizon: a shooting problem needs at least one running node")]
+    EmptyHorizon,
+    /// Lower bound above upper bound.
+    #[error("infeasible control bounds of {location}: u_lb[{index}] = {lb} > u_ub[{index}] = {ub}")]
+    InfeasibleBounds {
+        /// Where.
+        location: Location,
+        /// Offending component.
+        index: usize,
+        /// Its lower bound.
+        lb: f64,
+        /// Its upper bound.
+        ub: f64,
+    },
+    /// A node index past the horizon.
+    #[error("node index {index} is out of range for a horizon of {horizon} nodes")]
+    NodeOutOfRange {
+        /// The index asked for.
+        index: usize,
+        /// The horizon length.
+        horizon: usize,
+    },
+    /// Any other invalid argument, with an explanation.
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+}
+
+/// Result alias of the framework.
+pub type Result<T> = std::result::Result<T, OcpError>;
+
+/// Checks that `v` has `expected` entries.
+pub fn check_len(what: &'static str, location: Location, v: &[f64], expected: usize) -> Result<()> {
+    if v.len() != expected {
+        return Err(OcpError::Dimension { what, location, expected, found: v.len() });
+    }
+    Ok(())
+}
+
+/// Checks that every entry of `v` is finite.
+pub fn check_finite(what: &'static str, location: Location, v: &[f64]) -> Result<()> {
+    match v.iter().position(|a| !a.is_finite()) {
+        Some(index) => Err(OcpError::NonFinite { what, location, index, value: v[index] }),
+        None => Ok(()),
+    }
+}
+
+/// Checks size and finiteness at once.
+pub fn check_vector(what: &'static str, location: Location, v: &[f64], expected: usize) -> Result<()> {
+    check_len(what, location.clone(), v, expected)?;
+    check_finite(what, location, v)
+}

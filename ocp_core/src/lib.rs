@@ -1,0 +1,36 @@
+//! # ocp_core — the framework's foundation
+//!
+//! The vocabulary of optimal control on shooting problems, shared by every model and solver
+//! (book: `docs/architecture.md`):
+//!
+//! | concept | items |
+//! |---|---|
+//! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
+//! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
+//! | the shooting problem | [`ShootingProblem`], [`Node`] |
+//! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
+//! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
+//! | errors | [`OcpError`], [`Location`] |
+//!
+//! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
+//! solvers view them as faer matrices without copying.
+
+pub mod action;
+pub mod check;
+#[doc(hidden)]
+pub mod doc_support;
+pub mod error;
+pub mod linalg;
+pub mod parametric;
+pub mod problem;
+pub mod state;
+
+pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds};
+pub use check::{check_action_model, check_state, check_terminal_model, BlockReport, CheckOptions, CheckReport};
+pub use error::{Location, OcpError, Result};
+pub use linalg::{Argument, AssignOp, DMatrix, DVector};
+pub use parametric::{
+    HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData,
+};
+pub use problem::{Node, ShootingProblem};
+pub use state::{ProductState, StateManifold, VectorState};

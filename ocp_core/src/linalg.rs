@@ -1,0 +1,62 @@
+//! Linear-algebra vocabulary shared by every crate: nalgebra dynamic vectors and matrices,
+//! column-major and contiguous (so solvers can view them as faer matrices without copying).
+
+pub use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector, DVectorView, DVectorViewMut};
+
+/// How a Jacobian routine writes into its output block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AssignOp {
+    /// `out = J`.
+    Set,
+    /// `out += J`.
+    Add,
+    /// `out -= J`.
+    Sub,
+}
+
+/// Which argument of a two-argument manifold function a Jacobian is taken against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Argument {
+    /// The first argument (`x0` of `diff`, `x` of `integrate`).
+    First,
+    /// The second argument (`x1` of `diff`, `dx` of `integrate`).
+    Second,
+}
+
+/// A read-only column view of a slice.
+pub fn vview(x: &[f64]) -> DVectorView<'_, f64> {
+    DVectorView::from_slice(x, x.len())
+}
+
+/// A mutable column view of a slice.
+pub fn vview_mut(x: &mut [f64]) -> DVectorViewMut<'_, f64> {
+    let n = x.len();
+    DVectorViewMut::from_slice(x, n)
+}
+
+/// A mutable view of a whole matrix (the form the manifold Jacobian routines write into).
+pub fn mview_mut(m: &mut DMatrix<f64>) -> DMatrixViewMut<'_, f64> {
+    let shape = m.shape();
+    m.view_mut((0, 0), shape)
+}
+
+/// Writes `s·I` into a square block with the given assignment.
+pub fn assign_scaled_identity(out: &mut DMatrixViewMut<'_, f64>, s: f64, op: AssignOp) {
+    let n = out.nrows().min(out.ncols());
+    if op == AssignOp::Set {
+        out.fill(0.0);
+    }
+    let s = if op == AssignOp::Sub { -s } else { s };
+    for i in 0..n {
+        out[(i, i)] += s;
+    }
+}
+
+/// Writes `src` into `out` with the given assignment.
+pub fn assign_block(out: &mut DMatrixViewMut<'_, f64>, src: &DMatrixView<'_, f64>, op: AssignOp) {
+    match op {
+        AssignOp::Set => out.copy_from(src),
+        AssignOp::Add => *out += src,
+        AssignOp::Sub => *out -= src,
+    }
+}

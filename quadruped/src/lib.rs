@@ -1,0 +1,1 @@
+//! Solo-12 client (filled by later issues).
