@@ -107,7 +107,7 @@ pub struct ControlBounds {
 impl ControlBounds {
     /// Validated bounds: same size, no NaN, `lb ≤ ub` componentwise.
     pub fn new(lb: DVector<f64>, ub: DVector<f64>) -> Result<Self> {
-        let loc = Location::Item("control bounds");
+        let loc = Location::Item("the given bounds");
         check_len("u_ub", loc.clone(), ub.as_slice(), lb.len())?;
         for i in 0..lb.len() {
             if lb[i].is_nan() || ub[i].is_nan() {

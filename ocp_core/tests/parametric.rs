@@ -1,0 +1,141 @@
+//! Parametric augmentation: hold and update nodes are FD-correct and mix in one problem.
+mod common;
+use common::*;
+use ocp_core::*;
+use std::sync::Arc;
+
+fn base() -> Arc<dyn StateManifold> {
+    Arc::new(VectorState::new(2))
+}
+
+#[test]
+fn hold_node_derivatives_pass_the_checker() {
+    let hold = HoldNode::new(Arc::new(ParamToy::new()));
+    assert_eq!((hold.state().nx(), hold.nu()), (4, 1));
+    let mut r = rng(20);
+    for _ in 0..20 {
+        let (y, u) = (random_vec(&mut r, 4), random_vec(&mut r, 1));
+        check_action_model(&hold, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+        check_terminal_model(&hold, &y, &CheckOptions::default()).unwrap().assert_passed();
+    }
+}
+
+#[test]
+fn hold_node_keeps_parameters() {
+    let hold = HoldNode::new(Arc::new(ParamToy::new()));
+    let mut d = hold.create_data();
+    hold.calc(&mut d, &[0.1, 0.2, 0.3, 0.4], &[0.5]);
+    assert_eq!(&d.xnext.as_slice()[2..], &[0.3, 0.4]);
+}
+
+#[test]
+fn additive_update_node_passes_the_checker() {
+    let s = DMatrix::from_row_slice(2, 2, &[1.0, 0.5, 0.0, 2.0]);
+    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Additive(s))
+        .unwrap()
+        .with_cost(Arc::new(UpdateCost { w: 3.0 }));
+    let mut r = rng(21);
+    for _ in 0..20 {
+        let (y, u) = (random_vec(&mut r, 4), random_vec(&mut r, 2));
+        check_action_model(&node, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+    }
+    let mut d = node.create_data();
+    node.calc(&mut d, &[1.0, 2.0, 0.0, 0.0], &[1.0, 1.0]);
+    assert_eq!(d.xnext.as_slice(), &[1.0, 2.0, 1.5, 2.0]);
+}
+
+#[test]
+fn assign_update_node_passes_the_checker_and_assigns() {
+    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![1]))
+        .unwrap()
+        .with_cost(Arc::new(UpdateCost { w: 1.0 }))
+        .with_bounds(ControlBounds::new(DVector::from_element(1, 0.1), DVector::from_element(1, 0.5)).unwrap())
+        .unwrap();
+    let mut r = rng(22);
+    for _ in 0..20 {
+        let (y, u) = (random_vec(&mut r, 4), random_vec(&mut r, 1));
+        check_action_model(&node, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+    }
+    let mut d = node.create_data();
+    node.calc(&mut d, &[1.0, 2.0, 3.0, 4.0], &[0.25]);
+    assert_eq!(d.xnext.as_slice(), &[1.0, 2.0, 3.0, 0.25]);
+    assert!(node.control_bounds().unwrap().is_active());
+}
+
+#[test]
+fn update_node_without_cost_is_free() {
+    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0, 1])).unwrap();
+    check_action_model(&node, &[0.1, 0.2, 0.3, 0.4], &[1.0, 2.0], &CheckOptions::default()).unwrap().assert_passed();
+}
+
+#[test]
+fn update_node_rejects_bad_definitions() {
+    let e = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![2])).err().unwrap();
+    assert!(e.to_string().contains("assigned index 2 (control 0) is out of range for 2 parameters"), "{e}");
+    let e = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![1, 1])).err().unwrap();
+    assert!(e.to_string().contains("parameter 1 is assigned twice"), "{e}");
+    let e = ParameterUpdateNode::new(base(), 3, ParameterUpdate::Additive(DMatrix::zeros(2, 1))).err().unwrap();
+    assert_eq!(e.to_string(), "rows of S of parameter update has size 2, expected 3");
+    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap();
+    let e = node.with_bounds(ControlBounds::symmetric(2, 1.0).unwrap()).err().unwrap();
+    assert_eq!(e.to_string(), "control bounds of parameter update has size 2, expected 1");
+}
+
+/// A plain model on the augmented space y = (x, p) ∈ ℝ⁴ with nu = 3.
+struct PlainOnAugmented {
+    state: Arc<dyn StateManifold>,
+}
+impl ActionModel for PlainOnAugmented {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        &self.state
+    }
+    fn nu(&self) -> usize {
+        3
+    }
+    fn create_data(&self) -> ActionData {
+        let mut d = ActionData::for_model(self);
+        d.fx.fill_with_identity();
+        d.fu.view_mut((0, 0), (3, 3)).fill_with_identity();
+        d.luu.fill_with_identity();
+        d
+    }
+    fn calc(&self, d: &mut ActionData, y: &[f64], u: &[f64]) {
+        d.xnext.as_mut_slice().copy_from_slice(y);
+        for i in 0..3 {
+            d.xnext[i] += u[i];
+        }
+        d.cost = 0.5 * u.iter().map(|a| a * a).sum::<f64>();
+    }
+    fn calc_diff(&self, d: &mut ActionData, _y: &[f64], u: &[f64]) {
+        d.lu.copy_from_slice(u);
+    }
+}
+
+#[test]
+fn problem_mixes_plain_hold_and_update_nodes_of_different_nu() {
+    let aug: Arc<dyn StateManifold> = Arc::new(ProductState::augmented(base(), 2));
+    let hold: Arc<dyn ActionModel> = Arc::new(HoldNode::new(Arc::new(ParamToy::new())));
+    let step: Arc<dyn ActionModel> = Arc::new(
+        ParameterUpdateNode::new(base(), 2, ParameterUpdate::Additive(DMatrix::identity(2, 2)))
+            .unwrap()
+            .with_cost(Arc::new(UpdateCost { w: 1.0 })),
+    );
+    let time: Arc<dyn ActionModel> =
+        Arc::new(ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap());
+    let plain: Arc<dyn ActionModel> = Arc::new(PlainOnAugmented { state: aug });
+    let running = vec![hold.clone(), hold.clone(), step, hold.clone(), time, plain, hold.clone()];
+    let mut pb = ShootingProblem::new(DVector::from_vec(vec![0.1, 0.2, 0.3, 0.4]), running, hold).unwrap();
+    let nus: Vec<usize> = (0..pb.horizon()).map(|k| pb.nu(k)).collect();
+    assert_eq!(nus, vec![1, 1, 2, 1, 1, 3, 1]);
+    let us: Vec<DVector<f64>> = nus.iter().map(|&n| DVector::from_element(n, 0.1)).collect();
+    let xs = pb.rollout_vec(&us).unwrap();
+    assert!(xs.iter().all(|x| x.len() == 4));
+    // the step node moved both parameters by 0.1; the time node assigned p₀ = 0.1
+    assert!((xs[3][2] - 0.4).abs() < 1e-15 && (xs[3][3] - 0.5).abs() < 1e-15);
+    assert_eq!(xs[5][2], 0.1);
+    let cost = pb.calc(&xs, &us).unwrap();
+    pb.calc_diff(&xs, &us).unwrap();
+    assert!(cost.is_finite());
+    assert_eq!(pb.running_data(2).fu.shape(), (4, 2));
+    assert_eq!(pb.running_data(5).fu.shape(), (4, 3));
+}
