@@ -1,1 +1,53 @@
-//! Models.
+//! # ocp_models — reusable models for `ocp_core`
+//!
+//! Discrete [`ocp_core::ActionModel`]s ready to put in a [`ocp_core::ShootingProblem`], and the
+//! pieces to build more (all follow the model/data split: models describe, datas created by
+//! `create_data` hold every buffer, and `calc`/`calc_diff` never allocate).
+//!
+//! | concept | file | items |
+//! |---|---|---|
+//! | linear-quadratic regulator `x⁺ = Ax + Bu + f`, quadratic cost | `lqr.rs` | [`LqrModel`] |
+//! | Crocoddyl's unicycle | `unicycle.rs` | [`Unicycle`] |
+//! | finite-difference derivatives of any model | `numdiff.rs` | [`NumDiffActionModel`] |
+//! | activations `a(r)` | `activation/` | [`Activation`], [`QuadraticActivation`], [`WeightedQuadraticActivation`], [`QuadraticBarrierActivation`], [`SmoothAbsActivation`] |
+//! | residuals `r(x, u)` | `residual/` | [`Residual`], [`ResidualData`], [`StateResidual`], [`ControlResidual`], [`LinearResidual`] |
+//! | costs, `ℓ = a(r(x, u))` | `cost.rs` | [`Cost`], [`CostData`], [`CostDerivatives`], [`ResidualCost`] |
+//! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
+//! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
+//!
+//! Building a model from costs: put [`ResidualCost`]s in a [`CostSum`] (running) and another
+//! (terminal), pair them in [`StageCosts`], and give that to [`Unicycle::with_costs`],
+//! [`Pendulum::with_costs`] or [`CartPole::with_costs`] — or evaluate it from your own model's
+//! `calc`/`calc_diff` with [`CostDerivatives::split_action`].
+//!
+//! ```
+//! use ocp_core::{check_action_model, CheckOptions};
+//! use ocp_models::{Pendulum, PendulumParams, Rk4};
+//! use std::sync::Arc;
+//! let model = Rk4::new(Arc::new(Pendulum::new(PendulumParams::default()).unwrap()), 0.05).unwrap();
+//! check_action_model(&model, &[0.3, -0.2], &[0.5], &CheckOptions::default()).unwrap().assert_passed();
+//! ```
+
+pub mod activation;
+pub mod cost;
+pub mod cost_sum;
+pub mod integrator;
+pub mod lqr;
+pub mod numdiff;
+pub mod residual;
+pub mod unicycle;
+mod util;
+
+pub use activation::{
+    Activation, QuadraticActivation, QuadraticBarrierActivation, SmoothAbsActivation, WeightedQuadraticActivation,
+};
+pub use cost::{Cost, CostData, CostDerivatives, ResidualCost};
+pub use cost_sum::{CostSum, StageCosts, StageCostsData};
+pub use integrator::{
+    CartPole, CartPoleParams, DifferentialActionModel, DifferentialData, Pendulum, PendulumParams, Rk4,
+    SemiImplicitEuler,
+};
+pub use lqr::LqrModel;
+pub use numdiff::NumDiffActionModel;
+pub use residual::{ControlResidual, LinearResidual, Residual, ResidualData, StateResidual};
+pub use unicycle::Unicycle;

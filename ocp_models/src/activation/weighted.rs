@@ -1,0 +1,41 @@
+//! The diagonally weighted quadratic activation.
+
+use super::{write_diagonal, Activation};
+use ocp_core::{DMatrix, DVector, Location, OcpError, Result};
+
+/// `a(r) = ½ rᵀ diag(w) r = ½ Σᵢ wᵢ rᵢ²`, with `∂a/∂r = w ⊙ r` and `∂²a/∂r² = diag(w)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightedQuadraticActivation {
+    w: DVector<f64>,
+}
+
+impl WeightedQuadraticActivation {
+    /// Weights `w` (finite and `≥ 0`; `nr = w.len()`).
+    pub fn new(w: DVector<f64>) -> Result<Self> {
+        let loc = Location::Item("the weighted quadratic activation");
+        ocp_core::error::check_finite("weights", loc.clone(), w.as_slice())?;
+        if let Some(i) = w.iter().position(|&a| a < 0.0) {
+            return Err(OcpError::InvalidArgument(format!("weight {i} of {loc} is negative ({})", w[i])));
+        }
+        Ok(Self { w })
+    }
+    /// The weights.
+    pub fn weights(&self) -> &DVector<f64> {
+        &self.w
+    }
+}
+
+impl Activation for WeightedQuadraticActivation {
+    fn nr(&self) -> usize {
+        self.w.len()
+    }
+    fn calc(&self, r: &[f64]) -> f64 {
+        0.5 * r.iter().zip(self.w.iter()).map(|(a, w)| w * a * a).sum::<f64>()
+    }
+    fn calc_diff(&self, r: &[f64], ar: &mut DVector<f64>, arr: &mut DMatrix<f64>) {
+        for ((a, ri), wi) in ar.iter_mut().zip(r).zip(self.w.iter()) {
+            *a = wi * ri;
+        }
+        write_diagonal(arr, |i| self.w[i]);
+    }
+}

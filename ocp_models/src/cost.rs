@@ -1,0 +1,159 @@
+//! Costs `ℓ(x, u)` and the residual cost `a(r(x, u))`.
+
+use crate::activation::Activation;
+use crate::residual::{Residual, ResidualData};
+use ocp_core::{workspace, ActionData, DMatrix, DVector, Location, OcpError, Result, StateManifold};
+use std::any::Any;
+use std::sync::Arc;
+
+/// Buffers of one cost evaluation: the value and a cost-specific workspace (derivatives are
+/// accumulated straight into the caller's [`CostDerivatives`]).
+#[derive(Debug)]
+pub struct CostData {
+    /// `ℓ(x, u)` after [`Cost::calc`] (unweighted).
+    pub cost: f64,
+    /// Cost-specific buffers (residual data, activation derivatives, sub-cost datas).
+    pub workspace: Option<Box<dyn Any + Send + Sync>>,
+}
+
+impl CostData {
+    /// A data holding `workspace`.
+    pub fn with_workspace<W: Any + Send + Sync>(w: W) -> Self {
+        Self { cost: 0.0, workspace: Some(Box::new(w)) }
+    }
+}
+
+/// Mutable views of the five cost-derivative blocks of a data (an [`ActionData`] or a
+/// [`crate::DifferentialData`]): `Lx` (`ndx`), `Lu` (`nu`), `Lxx`, `Lxu`, `Luu`.
+#[derive(Debug)]
+pub struct CostDerivatives<'a> {
+    /// `∂ℓ/∂x`.
+    pub lx: &'a mut DVector<f64>,
+    /// `∂ℓ/∂u`.
+    pub lu: &'a mut DVector<f64>,
+    /// `∂²ℓ/∂x²`.
+    pub lxx: &'a mut DMatrix<f64>,
+    /// `∂²ℓ/∂x∂u`.
+    pub lxu: &'a mut DMatrix<f64>,
+    /// `∂²ℓ/∂u²`.
+    pub luu: &'a mut DMatrix<f64>,
+}
+
+impl<'a> CostDerivatives<'a> {
+    /// Splits an action data into its cost-derivative blocks and its workspace, so a model can
+    /// evaluate costs kept in its workspace straight into its own blocks.
+    pub fn split_action(data: &'a mut ActionData) -> (Self, &'a mut Option<Box<dyn Any + Send + Sync>>) {
+        let d = Self { lx: &mut data.lx, lu: &mut data.lu, lxx: &mut data.lxx, lxu: &mut data.lxu, luu: &mut data.luu };
+        (d, &mut data.workspace)
+    }
+    /// Sets every block to zero.
+    pub fn set_zero(&mut self) {
+        self.lx.fill(0.0);
+        self.lu.fill(0.0);
+        self.lxx.fill(0.0);
+        self.lxu.fill(0.0);
+        self.luu.fill(0.0);
+    }
+    /// Reborrows the views (to pass them on without giving them away).
+    pub fn reborrow(&mut self) -> CostDerivatives<'_> {
+        CostDerivatives { lx: self.lx, lu: self.lu, lxx: self.lxx, lxu: self.lxu, luu: self.luu }
+    }
+}
+
+/// A twice-differentiable cost `ℓ(x, u)` on the manifold `state()` with `nu` controls. Same
+/// contract as [`ocp_core::ActionModel`] (model/data split, `calc_diff` after `calc` at the same
+/// point, sizes assumed valid, no allocation).
+pub trait Cost: Send + Sync {
+    /// The state manifold of `x`.
+    fn state(&self) -> &Arc<dyn StateManifold>;
+    /// Number of controls.
+    fn nu(&self) -> usize;
+    /// Buffers for this cost.
+    fn create_data(&self) -> CostData;
+    /// Evaluates `data.cost = ℓ(x, u)` and returns it.
+    fn calc(&self, data: &mut CostData, x: &[f64], u: &[f64]) -> f64;
+    /// Accumulates `w·∇ℓ` and `w·∇²ℓ` into `out`: `Lx += w ∂ℓ/∂x`, `Lu += w ∂ℓ/∂u`,
+    /// `Lxx += w ∂²ℓ/∂x²`, `Lxu += w ∂²ℓ/∂x∂u`, `Luu += w ∂²ℓ/∂u²`.
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives<'_>);
+}
+
+/// The cost `ℓ(x, u) = a(r(x, u))` of an [`Activation`] `a` on a [`Residual`] `r`.
+///
+/// Derivatives (with `R = [Rx Ru]` the residual Jacobian, `a_r`, `A_rr` the activation's):
+/// gradient `∇ℓ = Rᵀ a_r` and Gauss–Newton Hessian `∇²ℓ ≈ Rᵀ A_rr R`, i.e.
+/// `Lx = Rxᵀ a_r`, `Lu = Ruᵀ a_r`, `Lxx = Rxᵀ A_rr Rx`, `Lxu = Rxᵀ A_rr Ru`, `Luu = Ruᵀ A_rr Ru`.
+/// The Hessian is exact when `r` is affine (every residual of this crate on a Euclidean state);
+/// on curved manifolds it drops the residual's second derivative `Σ a_rᵢ ∇²rᵢ`.
+pub struct ResidualCost {
+    residual: Arc<dyn Residual>,
+    activation: Arc<dyn Activation>,
+}
+
+struct ResidualCostWorkspace {
+    res: ResidualData,
+    ar: DVector<f64>,
+    arr: DMatrix<f64>,
+    arr_rx: DMatrix<f64>,
+    arr_ru: DMatrix<f64>,
+}
+
+impl ResidualCost {
+    /// `a(r(x, u))`; the activation must have the residual's size `nr`.
+    pub fn new(residual: Arc<dyn Residual>, activation: Arc<dyn Activation>) -> Result<Self> {
+        if activation.nr() != residual.nr() {
+            return Err(OcpError::Dimension {
+                what: "activation nr",
+                location: Location::Item("the residual cost"),
+                expected: residual.nr(),
+                found: activation.nr(),
+            });
+        }
+        Ok(Self { residual, activation })
+    }
+    /// The residual.
+    pub fn residual(&self) -> &Arc<dyn Residual> {
+        &self.residual
+    }
+    /// The activation.
+    pub fn activation(&self) -> &Arc<dyn Activation> {
+        &self.activation
+    }
+}
+
+impl Cost for ResidualCost {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        self.residual.state()
+    }
+    fn nu(&self) -> usize {
+        self.residual.nu()
+    }
+    fn create_data(&self) -> CostData {
+        let (nr, ndx, nu) = (self.residual.nr(), self.residual.state().ndx(), self.residual.nu());
+        CostData::with_workspace(ResidualCostWorkspace {
+            res: self.residual.create_data(),
+            ar: DVector::zeros(nr),
+            arr: DMatrix::zeros(nr, nr),
+            arr_rx: DMatrix::zeros(nr, ndx),
+            arr_ru: DMatrix::zeros(nr, nu),
+        })
+    }
+    fn calc(&self, data: &mut CostData, x: &[f64], u: &[f64]) -> f64 {
+        let ws = workspace::<ResidualCostWorkspace>(&mut data.workspace);
+        self.residual.calc(&mut ws.res, x, u);
+        data.cost = self.activation.calc(ws.res.r.as_slice());
+        data.cost
+    }
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives<'_>) {
+        let ws = workspace::<ResidualCostWorkspace>(&mut data.workspace);
+        self.residual.calc_diff(&mut ws.res, x, u);
+        self.activation.calc_diff(ws.res.r.as_slice(), &mut ws.ar, &mut ws.arr);
+        let res = &ws.res;
+        out.lx.gemv_tr(w, &res.rx, &ws.ar, 1.0);
+        out.lu.gemv_tr(w, &res.ru, &ws.ar, 1.0);
+        ws.arr_rx.gemm(1.0, &ws.arr, &res.rx, 0.0);
+        ws.arr_ru.gemm(1.0, &ws.arr, &res.ru, 0.0);
+        out.lxx.gemm_tr(w, &res.rx, &ws.arr_rx, 1.0);
+        out.lxu.gemm_tr(w, &res.rx, &ws.arr_ru, 1.0);
+        out.luu.gemm_tr(w, &res.ru, &ws.arr_ru, 1.0);
+    }
+}

@@ -1,0 +1,191 @@
+//! Continuous-time second-order dynamics and the integrators that turn them into discrete
+//! [`ocp_core::ActionModel`]s.
+//!
+//! | item | what |
+//! |---|---|
+//! | [`DifferentialActionModel`], [`DifferentialData`] | `a = f(q, v, u)`, cost rate `ℓ(x, u)` |
+//! | [`SemiImplicitEuler`] | `v⁺ = v + dt·a`, `q⁺ = q + dt·v⁺`, cost `dt·ℓ` |
+//! | [`Rk4`] | classical Runge–Kutta 4 on `ẋ = (v, a)`, cost `dt·ℓ(x, u)` |
+//! | [`Pendulum`], [`CartPole`] | example differential models |
+
+mod cartpole;
+mod euler;
+mod pendulum;
+mod rk4;
+
+pub use cartpole::{CartPole, CartPoleParams};
+pub use euler::SemiImplicitEuler;
+pub use pendulum::{Pendulum, PendulumParams};
+pub use rk4::Rk4;
+
+use crate::cost::CostDerivatives;
+use ocp_core::{ControlBounds, DMatrix, DVector, Location, OcpError, Result, StateManifold, VectorState};
+use std::any::Any;
+use std::sync::Arc;
+
+/// Buffers of a [`DifferentialActionModel`] on `x = (q, v) ∈ ℝ^{nq+nv}` with `nu` controls.
+#[derive(Debug)]
+pub struct DifferentialData {
+    /// Cost rate `ℓ(x, u)`.
+    pub cost: f64,
+    /// Acceleration `a = f(q, v, u)`, size `nv`.
+    pub a: DVector<f64>,
+    /// `∂a/∂x = [∂a/∂q ∂a/∂v]`, `nv × (nq + nv)` (Euclidean: `nq = nv` tangent directions).
+    pub ax: DMatrix<f64>,
+    /// `∂a/∂u`, `nv × nu`.
+    pub au: DMatrix<f64>,
+    /// `∂ℓ/∂x`, size `nq + nv`.
+    pub lx: DVector<f64>,
+    /// `∂ℓ/∂u`.
+    pub lu: DVector<f64>,
+    /// `∂²ℓ/∂x²`.
+    pub lxx: DMatrix<f64>,
+    /// `∂²ℓ/∂x∂u`.
+    pub lxu: DMatrix<f64>,
+    /// `∂²ℓ/∂u²`.
+    pub luu: DMatrix<f64>,
+    /// Model-specific buffers (e.g. the datas of its cost sums).
+    pub workspace: Option<Box<dyn Any + Send + Sync>>,
+}
+
+impl DifferentialData {
+    /// Zeroed buffers.
+    pub fn new(nq: usize, nv: usize, nu: usize) -> Self {
+        let nx = nq + nv;
+        Self {
+            cost: 0.0,
+            a: DVector::zeros(nv),
+            ax: DMatrix::zeros(nv, nx),
+            au: DMatrix::zeros(nv, nu),
+            lx: DVector::zeros(nx),
+            lu: DVector::zeros(nu),
+            lxx: DMatrix::zeros(nx, nx),
+            lxu: DMatrix::zeros(nx, nu),
+            luu: DMatrix::zeros(nu, nu),
+            workspace: None,
+        }
+    }
+    /// Attaches a model-specific workspace.
+    pub fn with_workspace<W: Any + Send + Sync>(mut self, w: W) -> Self {
+        self.workspace = Some(Box::new(w));
+        self
+    }
+    /// The cost-derivative blocks and the workspace, borrowed separately.
+    pub fn split_costs(&mut self) -> (CostDerivatives<'_>, &mut Option<Box<dyn Any + Send + Sync>>) {
+        let d = CostDerivatives {
+            lx: &mut self.lx,
+            lu: &mut self.lu,
+            lxx: &mut self.lxx,
+            lxu: &mut self.lxu,
+            luu: &mut self.luu,
+        };
+        (d, &mut self.workspace)
+    }
+}
+
+/// Continuous-time second-order dynamics on `x = (q, v) ∈ ℝ^{nq+nv}` (Euclidean for now):
+/// acceleration `a = f(q, v, u)` and cost rate `ℓ(x, u)`, plus a terminal cost `ℓ_T(x)`.
+/// Same contract as [`ocp_core::ActionModel`] (model/data split, `calc_diff` after `calc` at the
+/// same point, sizes assumed valid, no allocation).
+pub trait DifferentialActionModel: Send + Sync {
+    /// Size of the configuration `q`.
+    fn nq(&self) -> usize;
+    /// Size of the velocity `v`.
+    fn nv(&self) -> usize;
+    /// Number of controls.
+    fn nu(&self) -> usize;
+    /// Short name for reports.
+    fn name(&self) -> &str {
+        "differential model"
+    }
+    /// Control bounds, passed on by the integrators.
+    fn control_bounds(&self) -> Option<&ControlBounds> {
+        None
+    }
+    /// Allocates every buffer.
+    fn create_data(&self) -> DifferentialData;
+    /// `data.a = f(q, v, u)`, `data.cost = ℓ(x, u)`.
+    fn calc(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]);
+    /// `data.ax`, `data.au` and the cost derivatives at `(x, u)`.
+    fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]);
+    /// `data.cost = ℓ_T(x)`.
+    fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]);
+    /// `data.lx`, `data.lxx` of `ℓ_T` at `x`.
+    fn calc_diff_terminal(&self, data: &mut DifferentialData, x: &[f64]);
+}
+
+/// What the integrators share: the differential model, the state `ℝ^{2nv}`, the step and the
+/// terminal evaluation (`ℓ_T(x)` without `dt`, Crocoddyl's convention).
+struct IntegratorBase {
+    model: Arc<dyn DifferentialActionModel>,
+    state: Arc<dyn StateManifold>,
+    dt: f64,
+    name: String,
+}
+
+impl IntegratorBase {
+    fn new(model: Arc<dyn DifferentialActionModel>, dt: f64, scheme: &str) -> Result<Self> {
+        let location = Location::Item("the integrator");
+        crate::util::check_positive("dt", &location, dt)?;
+        if model.nq() != model.nv() {
+            return Err(OcpError::Dimension {
+                what: "nq (Euclidean: nq = nv)",
+                location,
+                expected: model.nv(),
+                found: model.nq(),
+            });
+        }
+        let name = format!("{scheme}({})", model.name());
+        let state: Arc<dyn StateManifold> = Arc::new(VectorState::new(model.nq() + model.nv()));
+        Ok(Self { model, state, dt, name })
+    }
+
+    /// `cost = ℓ_T(x)`, `xnext = x`, evaluated in `diff`.
+    fn calc_terminal(&self, diff: &mut DifferentialData, cost: &mut f64, xnext: &mut DVector<f64>, x: &[f64]) {
+        self.model.calc_terminal(diff, x);
+        *cost = diff.cost;
+        xnext.as_mut_slice().copy_from_slice(x);
+    }
+
+    /// `Lx, Lxx` of `ℓ_T` (no `dt`), evaluated in `diff`.
+    fn calc_diff_terminal(
+        &self,
+        diff: &mut DifferentialData,
+        lx: &mut DVector<f64>,
+        lxx: &mut DMatrix<f64>,
+        x: &[f64],
+    ) {
+        self.model.calc_diff_terminal(diff, x);
+        lx.copy_from(&diff.lx);
+        lxx.copy_from(&diff.lxx);
+    }
+}
+
+/// `out• = dt · ℓ•` for every cost block (the discrete cost `dt·ℓ(x, u)`).
+fn write_scaled_cost_derivatives(diff: &DifferentialData, dt: f64, out: CostDerivatives<'_>) {
+    out.lx.copy_from(&diff.lx);
+    *out.lx *= dt;
+    out.lu.copy_from(&diff.lu);
+    *out.lu *= dt;
+    out.lxx.copy_from(&diff.lxx);
+    *out.lxx *= dt;
+    out.lxu.copy_from(&diff.lxu);
+    *out.lxu *= dt;
+    out.luu.copy_from(&diff.luu);
+    *out.luu *= dt;
+}
+
+/// The cost-derivative blocks of an action data, borrowed field by field (so the caller keeps
+/// its other fields, including the workspace, borrowable).
+macro_rules! cost_blocks {
+    ($data:expr) => {
+        $crate::cost::CostDerivatives {
+            lx: &mut $data.lx,
+            lu: &mut $data.lu,
+            lxx: &mut $data.lxx,
+            lxu: &mut $data.lxu,
+            luu: &mut $data.luu,
+        }
+    };
+}
+use cost_blocks;

@@ -1,0 +1,224 @@
+//! The linear-quadratic regulator node.
+
+use crate::util::{check_bounds, check_dvector, check_matrix, check_symmetric};
+use ocp_core::linalg::vview;
+use ocp_core::{
+    ActionData, ActionModel, ControlBounds, DMatrix, DVector, Location, Result, StateManifold, VectorState,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+
+/// Linear dynamics and quadratic cost on `x ∈ ℝ^nx`, `u ∈ ℝ^nu`:
+///
+/// ```text
+/// x⁺ = A x + B u + f
+/// ℓ(x, u) = ½ xᵀQx + ½ uᵀRu + xᵀN u + qᵀx + rᵀu
+/// ```
+///
+/// Derivatives: `Fx = A`, `Fu = B`, `Lx = Q x + N u + q`, `Lu = R u + Nᵀx + r`, `Lxx = Q`,
+/// `Lxu = N`, `Luu = R` (`Q`, `R` symmetric). Used as a terminal node, the cost is
+/// `ℓ_T(x) = ½ xᵀQx + qᵀx` (`Lx = Q x + q`, `Lxx = Q`).
+///
+/// Performance: the constant blocks `Fx, Fu, Lxx, Lxu, Luu` are written once by
+/// [`ActionModel::create_data`] and never touched again (solvers must not modify data blocks in
+/// place). `calc` needs `Q x + N u` and `R u + Nᵀx` for the cost anyway, so it leaves the
+/// gradient `Lx, Lu` in the data, using
+/// `ℓ = ½ (xᵀLx + uᵀLu + qᵀx + rᵀu)`; `calc_diff`, which the [`ActionModel`] contract calls at
+/// the point of the last `calc`, then has nothing left to compute. All products are nalgebra
+/// `gemv`s into the data buffers (no allocation); products with `N` are skipped when `N = 0`.
+#[derive(Debug, Clone)]
+pub struct LqrModel {
+    state: Arc<dyn StateManifold>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+    n: DMatrix<f64>,
+    f: DVector<f64>,
+    qvec: DVector<f64>,
+    rvec: DVector<f64>,
+    has_n: bool,
+    bounds: Option<ControlBounds>,
+}
+
+const LOCATION: Location = Location::Item("the LQR model");
+
+impl LqrModel {
+    /// Validated LQR node: `nx = A.nrows()`, `nu = B.ncols()`; every other size must match
+    /// (`A: nx×nx`, `B: nx×nu`, `Q: nx×nx`, `R: nu×nu`, `N: nx×nu`, `f, q: nx`, `r: nu`; a
+    /// mismatch is an [`ocp_core::OcpError::Dimension`] naming the matrix), every entry finite
+    /// ([`ocp_core::OcpError::NonFinite`]) and `Q`, `R` symmetric.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        q: DMatrix<f64>,
+        r: DMatrix<f64>,
+        n: DMatrix<f64>,
+        f: DVector<f64>,
+        qvec: DVector<f64>,
+        rvec: DVector<f64>,
+    ) -> Result<Self> {
+        let (nx, nu) = (a.nrows(), b.ncols());
+        let loc = &LOCATION;
+        check_matrix("A", "rows of A", "columns of A", loc, &a, nx, nx)?;
+        check_matrix("B", "rows of B", "columns of B", loc, &b, nx, nu)?;
+        check_matrix("Q", "rows of Q", "columns of Q", loc, &q, nx, nx)?;
+        check_matrix("R", "rows of R", "columns of R", loc, &r, nu, nu)?;
+        check_matrix("N", "rows of N", "columns of N", loc, &n, nx, nu)?;
+        check_dvector("f", loc, &f, nx)?;
+        check_dvector("q", loc, &qvec, nx)?;
+        check_dvector("r", loc, &rvec, nu)?;
+        check_symmetric("Q", loc, &q)?;
+        check_symmetric("R", loc, &r)?;
+        let has_n = n.iter().any(|&v| v != 0.0);
+        Ok(Self { state: Arc::new(VectorState::new(nx)), a, b, q, r, n, f, qvec, rvec, has_n, bounds: None })
+    }
+
+    /// `x⁺ = A x + B u`, `ℓ = ½‖x‖² + ½‖u‖²` (`Q = I`, `R = I`, `N = 0`, `f = q = r = 0`);
+    /// checks that `A` is square and `B` has as many rows.
+    pub fn from_ab(a: DMatrix<f64>, b: DMatrix<f64>) -> Result<Self> {
+        let (nx, nu) = (a.nrows(), b.ncols());
+        Self::new(
+            a,
+            b,
+            DMatrix::identity(nx, nx),
+            DMatrix::identity(nu, nu),
+            DMatrix::zeros(nx, nu),
+            DVector::zeros(nx),
+            DVector::zeros(nx),
+            DVector::zeros(nu),
+        )
+    }
+
+    /// A reproducible random instance (ChaCha8 seeded with `seed`) for tests and benchmarks, with
+    /// `G` matrices of entries uniform in `[−1, 1]`:
+    /// `A = 0.95 I + 0.1/√nx · G` (spectral radius ≈ 1), `B = G`, `Q = I + GᵀG/nx`,
+    /// `R = I + GᵀG/nu` (SPD), `N = 0.1/√(nx·nu) · G` (small, so the full Hessian stays SPD),
+    /// `f = 0.1·g`, `q = g`, `r = g`.
+    pub fn random(nx: usize, nu: usize, seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut g = |r: usize, c: usize| DMatrix::from_fn(r, c, |_, _| rng.random_range(-1.0..1.0));
+        let a = DMatrix::identity(nx, nx) * 0.95 + g(nx, nx) * (0.1 / (nx.max(1) as f64).sqrt());
+        let b = g(nx, nu);
+        let gq = g(nx, nx);
+        let q = DMatrix::identity(nx, nx) + gq.tr_mul(&gq) / nx.max(1) as f64;
+        let gr = g(nu, nu);
+        let r = DMatrix::identity(nu, nu) + gr.tr_mul(&gr) / nu.max(1) as f64;
+        let n = g(nx, nu) * (0.1 / ((nx * nu).max(1) as f64).sqrt());
+        let f = g(nx, 1).column(0) * 0.1;
+        let qv = g(nx, 1).column(0).into_owned();
+        let rv = g(nu, 1).column(0).into_owned();
+        // Symmetrise exactly (GᵀG is symmetric up to round-off only).
+        let q = (&q + q.transpose()) * 0.5;
+        let r = (&r + r.transpose()) * 0.5;
+        Self::new(a, b, q, r, n, f, qv, rv).expect("random LQR data is finite and consistent")
+    }
+
+    /// Adds control bounds (size `nu` checked).
+    pub fn with_bounds(mut self, bounds: ControlBounds) -> Result<Self> {
+        check_bounds(&bounds, &LOCATION, self.nu())?;
+        self.bounds = Some(bounds);
+        Ok(self)
+    }
+
+    /// Number of states.
+    pub fn nx(&self) -> usize {
+        self.a.nrows()
+    }
+    /// `A`.
+    pub fn a(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    /// `B`.
+    pub fn b(&self) -> &DMatrix<f64> {
+        &self.b
+    }
+    /// `Q`.
+    pub fn q(&self) -> &DMatrix<f64> {
+        &self.q
+    }
+    /// `R`.
+    pub fn r(&self) -> &DMatrix<f64> {
+        &self.r
+    }
+    /// `N`.
+    pub fn n(&self) -> &DMatrix<f64> {
+        &self.n
+    }
+    /// `f`.
+    pub fn f(&self) -> &DVector<f64> {
+        &self.f
+    }
+    /// `q`.
+    pub fn q_vec(&self) -> &DVector<f64> {
+        &self.qvec
+    }
+    /// `r`.
+    pub fn r_vec(&self) -> &DVector<f64> {
+        &self.rvec
+    }
+
+    /// `Lx = Q x + N u + q` and `Lu = R u + Nᵀx + r` into the data (only `Lx = Q x + q` without
+    /// `u`); returns `ℓ = ½(xᵀLx + uᵀLu + qᵀx + rᵀu)` (the terminal `½xᵀQx + qᵀx` without `u`).
+    fn cost_and_gradient(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
+        let xv = vview(x);
+        data.lx.copy_from(&self.qvec);
+        data.lx.gemv(1.0, &self.q, &xv, 1.0);
+        let Some(u) = u else {
+            return 0.5 * (data.lx.dot(&xv) + self.qvec.dot(&xv));
+        };
+        let uv = vview(u);
+        data.lu.copy_from(&self.rvec);
+        data.lu.gemv(1.0, &self.r, &uv, 1.0);
+        if self.has_n {
+            data.lx.gemv(1.0, &self.n, &uv, 1.0);
+            data.lu.gemv_tr(1.0, &self.n, &xv, 1.0);
+        }
+        0.5 * (data.lx.dot(&xv) + self.qvec.dot(&xv) + data.lu.dot(&uv) + self.rvec.dot(&uv))
+    }
+}
+
+impl ActionModel for LqrModel {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        &self.state
+    }
+    fn nu(&self) -> usize {
+        self.b.ncols()
+    }
+    fn control_bounds(&self) -> Option<&ControlBounds> {
+        self.bounds.as_ref()
+    }
+    fn name(&self) -> &str {
+        "LQR"
+    }
+    /// Allocates the data and writes the constant blocks `Fx = A`, `Fu = B`, `Lxx = Q`,
+    /// `Lxu = N`, `Luu = R`.
+    fn create_data(&self) -> ActionData {
+        let mut d = ActionData::for_model(self);
+        d.fx.copy_from(&self.a);
+        d.fu.copy_from(&self.b);
+        d.lxx.copy_from(&self.q);
+        d.lxu.copy_from(&self.n);
+        d.luu.copy_from(&self.r);
+        d
+    }
+    /// `x⁺ = A x + B u + f` and `ℓ(x, u)`; also leaves `Lx`, `Lu` in the data.
+    fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+        data.xnext.copy_from(&self.f);
+        data.xnext.gemv(1.0, &self.a, &vview(x), 1.0);
+        data.xnext.gemv(1.0, &self.b, &vview(u), 1.0);
+        data.cost = self.cost_and_gradient(data, x, Some(u));
+    }
+    /// Nothing to do: `Lx`, `Lu` were computed by `calc` at this point and the other blocks are
+    /// constant.
+    fn calc_diff(&self, _data: &mut ActionData, _x: &[f64], _u: &[f64]) {}
+    /// `ℓ_T = ½xᵀQx + qᵀx`, `x⁺ = x`; also leaves `Lx = Q x + q` in the data.
+    fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
+        data.xnext.as_mut_slice().copy_from_slice(x);
+        data.cost = self.cost_and_gradient(data, x, None);
+    }
+    /// Nothing to do (`Lx` from `calc_terminal`, `Lxx = Q` constant).
+    fn calc_diff_terminal(&self, _data: &mut ActionData, _x: &[f64]) {}
+}

@@ -1,0 +1,68 @@
+//! Residuals `r(x, u) ∈ ℝ^nr` and their Jacobians, composed with an activation to make a cost
+//! (see [`crate::ResidualCost`]).
+//!
+//! | residual | `r(x, u)` | `Rx` | `Ru` |
+//! |---|---|---|---|
+//! | [`StateResidual`] | `x ⊖ x_ref` | `J_diff,x1(x_ref, x)` | `0` |
+//! | [`ControlResidual`] | `u − u_ref` | `0` | `I` |
+//! | [`LinearResidual`] | `C x + D u + e` | `C` | `D` |
+
+mod control;
+mod linear;
+mod state;
+
+pub use control::ControlResidual;
+pub use linear::LinearResidual;
+pub use state::StateResidual;
+
+use ocp_core::{DMatrix, DVector, StateManifold};
+use std::any::Any;
+use std::sync::Arc;
+
+/// Buffers of one residual evaluation, created by [`Residual::create_data`].
+///
+/// Residuals with constant Jacobians write them once in `create_data` and leave them untouched
+/// in `calc_diff`.
+#[derive(Debug)]
+pub struct ResidualData {
+    /// `r(x, u)`, size `nr`.
+    pub r: DVector<f64>,
+    /// `Rx = ∂r/∂x` (tangent space), `nr × ndx`.
+    pub rx: DMatrix<f64>,
+    /// `Ru = ∂r/∂u`, `nr × nu`.
+    pub ru: DMatrix<f64>,
+    /// Residual-specific workspace (none of the residuals of this crate need one).
+    pub workspace: Option<Box<dyn Any + Send + Sync>>,
+}
+
+impl ResidualData {
+    /// Zeroed buffers.
+    pub fn new(nr: usize, ndx: usize, nu: usize) -> Self {
+        Self { r: DVector::zeros(nr), rx: DMatrix::zeros(nr, ndx), ru: DMatrix::zeros(nr, nu), workspace: None }
+    }
+}
+
+/// A differentiable residual `r(x, u)` of size `nr` on the state manifold `state()` and `nu`
+/// controls. Same contract as [`ocp_core::ActionModel`]: model/data split, `calc_diff` right
+/// after `calc` at the same point, sizes assumed valid, no allocation.
+pub trait Residual: Send + Sync {
+    /// The state manifold of `x`.
+    fn state(&self) -> &Arc<dyn StateManifold>;
+    /// Size of the residual.
+    fn nr(&self) -> usize;
+    /// Number of controls.
+    fn nu(&self) -> usize;
+    /// True when `r` is affine in `(x ⊖ ·, u)` (then the Gauss–Newton Hessian of any cost built
+    /// on it is exact). Default `false`.
+    fn is_affine(&self) -> bool {
+        false
+    }
+    /// Buffers for this residual (constant Jacobians prefilled).
+    fn create_data(&self) -> ResidualData {
+        ResidualData::new(self.nr(), self.state().ndx(), self.nu())
+    }
+    /// `data.r = r(x, u)`.
+    fn calc(&self, data: &mut ResidualData, x: &[f64], u: &[f64]);
+    /// `data.rx = ∂r/∂x`, `data.ru = ∂r/∂u`.
+    fn calc_diff(&self, data: &mut ResidualData, x: &[f64], u: &[f64]);
+}
