@@ -1,1 +1,27 @@
-//! Solvers.
+//! # ocp_solvers — DDP, FDDP, box-DDP, box-FDDP and a dense KKT reference
+//!
+//! Solvers for [`ocp_core::ShootingProblem`]s (book: `docs/solvers.md`).
+//!
+//! | item | what it is |
+//! |---|---|
+//! | [`Solver`], [`SolveStatus`] | the interface: warm-started solve, trajectory, gains, measures |
+//! | [`DdpSolver`], [`SolverKind`] | the DDP family (DDP, FDDP, box-DDP, box-FDDP) on one engine |
+//! | [`BoxQp`] | projected-Newton box QP, the per-node subproblem of the box solvers |
+//! | [`KktSolver`] | dense whole-trajectory Newton step, the reference of the tests |
+//! | [`Callback`], [`VerboseCallback`], [`SolverLog`] | per-iteration reporting |
+//! | [`SolverOptions`] | thresholds and schedules |
+
+mod box_qp;
+mod callback;
+mod ddp;
+mod dense;
+mod kkt;
+mod options;
+mod solver;
+
+pub use box_qp::{BoxQp, BoxQpInfo, NotPositiveDefinite};
+pub use callback::{format_row, Callback, IterationInfo, SolverLog, VerboseCallback, VERBOSE_HEADER};
+pub use ddp::{DdpSolver, SolverKind};
+pub use kkt::KktSolver;
+pub use options::SolverOptions;
+pub use solver::{SolveStatus, Solver};

@@ -1,0 +1,152 @@
+//! Preallocated buffers of the DDP family, sized per node from the problem's shapes.
+
+use crate::box_qp::BoxQp;
+use faer::dyn_stack::MemBuffer;
+use faer::linalg::cholesky::llt;
+use faer::Par;
+use ocp_core::{DMatrix, DVector, ShootingProblem};
+
+/// Buffers of one running node with `nu` controls.
+pub(crate) struct NodeWork {
+    pub nu: usize,
+    /// `[Fx Fu]`, `ndx × (ndx + nu)`.
+    pub fxfu: DMatrix<f64>,
+    /// `V'xx·[Fx Fu]`.
+    pub w: DMatrix<f64>,
+    /// `[[Qxx, ·], [Qux, Quu]]` (lower triangle valid).
+    pub q: DMatrix<f64>,
+    /// `[Qx; Qu]`.
+    pub qv: DVector<f64>,
+    /// Regularised `Quu` (Cholesky factor, or the box-QP Hessian).
+    pub quu: DMatrix<f64>,
+    /// `[Qux | Qu]` right-hand sides, then `[K | k]`.
+    pub rhs: DMatrix<f64>,
+    /// Box bounds on the step `δu`.
+    pub lb: DVector<f64>,
+    pub ub: DVector<f64>,
+    /// Scratch of size nu.
+    pub tmp: DVector<f64>,
+}
+
+impl NodeWork {
+    fn new(ndx: usize, nu: usize) -> Self {
+        Self {
+            nu,
+            fxfu: DMatrix::zeros(ndx, ndx + nu),
+            w: DMatrix::zeros(ndx, ndx + nu),
+            q: DMatrix::zeros(ndx + nu, ndx + nu),
+            qv: DVector::zeros(ndx + nu),
+            quu: DMatrix::zeros(nu, nu),
+            rhs: DMatrix::zeros(nu, ndx + 1),
+            lb: DVector::zeros(nu),
+            ub: DVector::zeros(nu),
+            tmp: DVector::zeros(nu),
+        }
+    }
+}
+
+/// All buffers of a solve.
+pub(crate) struct Workspace {
+    pub nx: usize,
+    pub ndx: usize,
+    pub xs: Vec<DVector<f64>>,
+    pub us: Vec<DVector<f64>>,
+    pub xs_try: Vec<DVector<f64>>,
+    pub us_try: Vec<DVector<f64>>,
+    pub fs: Vec<DVector<f64>>,
+    pub vx: Vec<DVector<f64>>,
+    pub vxx: Vec<DMatrix<f64>>,
+    pub kfb: Vec<DMatrix<f64>>,
+    pub kff: Vec<DVector<f64>>,
+    pub nodes: Vec<NodeWork>,
+    pub dx: DVector<f64>,
+    pub dx2: DVector<f64>,
+    pub xtmp: DVector<f64>,
+    pub boxqp: BoxQp,
+    pub stack: MemBuffer,
+    pub stack_nu: usize,
+}
+
+impl Workspace {
+    pub fn empty() -> Self {
+        Self {
+            nx: 0,
+            ndx: 0,
+            xs: vec![],
+            us: vec![],
+            xs_try: vec![],
+            us_try: vec![],
+            fs: vec![],
+            vx: vec![],
+            vxx: vec![],
+            kfb: vec![],
+            kff: vec![],
+            nodes: vec![],
+            dx: DVector::zeros(0),
+            dx2: DVector::zeros(0),
+            xtmp: DVector::zeros(0),
+            boxqp: BoxQp::new(0),
+            stack: MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(0, Par::Seq, Default::default())),
+            stack_nu: 0,
+        }
+    }
+
+    /// Matches the buffers to the problem's shapes, reallocating only what changed
+    /// (a new horizon length, or nodes whose `nu` changed). Returns true if anything changed.
+    pub fn fit(&mut self, problem: &ShootingProblem) -> bool {
+        let (t, nx, ndx) = (problem.horizon(), problem.nx(), problem.ndx());
+        let mut changed = false;
+        if nx != self.nx || ndx != self.ndx {
+            *self = Self::empty();
+            self.nx = nx;
+            self.ndx = ndx;
+            self.dx = DVector::zeros(ndx);
+            self.dx2 = DVector::zeros(ndx);
+            self.xtmp = DVector::zeros(nx);
+            changed = true;
+        }
+        if self.xs.len() != t + 1 {
+            let x0 = problem.x0().clone();
+            self.xs.resize(t + 1, x0.clone());
+            self.xs_try.resize(t + 1, x0);
+            self.fs.resize(t + 1, DVector::zeros(ndx));
+            self.vx.resize(t + 1, DVector::zeros(ndx));
+            self.vxx.resize(t + 1, DMatrix::zeros(ndx, ndx));
+            self.us.truncate(t);
+            self.us_try.truncate(t);
+            self.kfb.truncate(t);
+            self.kff.truncate(t);
+            self.nodes.truncate(t);
+            changed = true;
+        }
+        let mut max_nu = 0;
+        for k in 0..t {
+            let nu = problem.nu(k);
+            max_nu = max_nu.max(nu);
+            if k >= self.nodes.len() {
+                self.us.push(DVector::zeros(nu));
+                self.us_try.push(DVector::zeros(nu));
+                self.kfb.push(DMatrix::zeros(nu, ndx));
+                self.kff.push(DVector::zeros(nu));
+                self.nodes.push(NodeWork::new(ndx, nu));
+                changed = true;
+            } else if self.nodes[k].nu != nu {
+                self.us[k] = DVector::zeros(nu);
+                self.us_try[k] = DVector::zeros(nu);
+                self.kfb[k] = DMatrix::zeros(nu, ndx);
+                self.kff[k] = DVector::zeros(nu);
+                self.nodes[k] = NodeWork::new(ndx, nu);
+                changed = true;
+            }
+        }
+        if max_nu > self.stack_nu {
+            self.stack =
+                MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(max_nu, Par::Seq, Default::default()));
+            self.stack_nu = max_nu;
+        }
+        if max_nu > self.boxqp.capacity() {
+            self.boxqp = BoxQp::new(max_nu);
+        }
+        changed
+    }
+}
