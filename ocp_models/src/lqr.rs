@@ -1,7 +1,6 @@
 //! The linear-quadratic regulator node.
 
 use crate::util::{check_bounds, check_dvector, check_matrix, check_symmetric};
-use ocp_core::linalg::vview;
 use ocp_core::{
     ActionData, ActionModel, ControlBounds, DMatrix, DVector, Location, Result, StateManifold, VectorState,
 };
@@ -25,8 +24,10 @@ use std::sync::Arc;
 /// place). `calc` needs `Q x + N u` and `R u + Nᵀx` for the cost anyway, so it leaves the
 /// gradient `Lx, Lu` in the data, using
 /// `ℓ = ½ (xᵀLx + uᵀLu + qᵀx + rᵀu)`; `calc_diff`, which the [`ActionModel`] contract calls at
-/// the point of the last `calc`, then has nothing left to compute. All products are nalgebra
-/// `gemv`s into the data buffers (no allocation); products with `N` are skipped when `N = 0`.
+/// the point of the last `calc`, then has nothing left to compute. The matrix–vector products are
+/// column axpys on the stacked `[A B]` and `[[Q N]; [Nᵀ R]]` straight into the data buffers (no
+/// allocation; about 1.5× faster than nalgebra's `gemv` at `nx = nu = 12`, see
+/// `benches/lqr_calc.rs`); products with `N` are skipped when `N = 0`.
 #[derive(Debug, Clone)]
 pub struct LqrModel {
     state: Arc<dyn StateManifold>,
@@ -38,8 +39,31 @@ pub struct LqrModel {
     f: DVector<f64>,
     qvec: DVector<f64>,
     rvec: DVector<f64>,
+    /// `[A B]`, `nx × (nx + nu)`, column-major.
+    ab: DMatrix<f64>,
+    /// `[[Q N]; [Nᵀ R]]`, `(nx + nu)²`, column-major.
+    h: DMatrix<f64>,
     has_n: bool,
     bounds: Option<ControlBounds>,
+}
+
+/// `y += M[r0 .. r0 + y.len(), c0 .. c0 + x.len()] · x` for a column-major `m` with `ld` rows:
+/// one axpy per column on contiguous slices (measured faster than nalgebra's `gemv` at 12×12,
+/// see `benches/lqr_calc.rs`).
+#[inline]
+fn axpy_columns(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
+    let rows = y.len();
+    for (j, &xj) in x.iter().enumerate() {
+        let start = (c0 + j) * ld + r0;
+        for (yi, mij) in y.iter_mut().zip(&m[start..start + rows]) {
+            *yi += mij * xj;
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 const LOCATION: Location = Location::Item("the LQR model");
@@ -73,7 +97,16 @@ impl LqrModel {
         check_symmetric("Q", loc, &q)?;
         check_symmetric("R", loc, &r)?;
         let has_n = n.iter().any(|&v| v != 0.0);
-        Ok(Self { state: Arc::new(VectorState::new(nx)), a, b, q, r, n, f, qvec, rvec, has_n, bounds: None })
+        let nz = nx + nu;
+        let mut ab = DMatrix::zeros(nx, nz);
+        ab.view_mut((0, 0), (nx, nx)).copy_from(&a);
+        ab.view_mut((0, nx), (nx, nu)).copy_from(&b);
+        let mut h = DMatrix::zeros(nz, nz);
+        h.view_mut((0, 0), (nx, nx)).copy_from(&q);
+        h.view_mut((0, nx), (nx, nu)).copy_from(&n);
+        h.view_mut((nx, 0), (nu, nx)).tr_copy_from(&n);
+        h.view_mut((nx, nx), (nu, nu)).copy_from(&r);
+        Ok(Self { state: Arc::new(VectorState::new(nx)), a, b, q, r, n, f, qvec, rvec, ab, h, has_n, bounds: None })
     }
 
     /// `x⁺ = A x + B u`, `ℓ = ½‖x‖² + ½‖u‖²` (`Q = I`, `R = I`, `N = 0`, `f = q = r = 0`);
@@ -163,20 +196,22 @@ impl LqrModel {
     /// `Lx = Q x + N u + q` and `Lu = R u + Nᵀx + r` into the data (only `Lx = Q x + q` without
     /// `u`); returns `ℓ = ½(xᵀLx + uᵀLu + qᵀx + rᵀu)` (the terminal `½xᵀQx + qᵀx` without `u`).
     fn cost_and_gradient(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
-        let xv = vview(x);
-        data.lx.copy_from(&self.qvec);
-        data.lx.gemv(1.0, &self.q, &xv, 1.0);
+        let (nx, nz) = (self.nx(), self.h.nrows());
+        let h = self.h.as_slice();
+        let lx = data.lx.as_mut_slice();
+        lx.copy_from_slice(self.qvec.as_slice());
+        axpy_columns(h, nz, 0, 0, x, lx);
         let Some(u) = u else {
-            return 0.5 * (data.lx.dot(&xv) + self.qvec.dot(&xv));
+            return 0.5 * (dot(lx, x) + dot(self.qvec.as_slice(), x));
         };
-        let uv = vview(u);
-        data.lu.copy_from(&self.rvec);
-        data.lu.gemv(1.0, &self.r, &uv, 1.0);
+        let lu = data.lu.as_mut_slice();
+        lu.copy_from_slice(self.rvec.as_slice());
+        axpy_columns(h, nz, nx, nx, u, lu);
         if self.has_n {
-            data.lx.gemv(1.0, &self.n, &uv, 1.0);
-            data.lu.gemv_tr(1.0, &self.n, &xv, 1.0);
+            axpy_columns(h, nz, 0, nx, u, lx);
+            axpy_columns(h, nz, nx, 0, x, lu);
         }
-        0.5 * (data.lx.dot(&xv) + self.qvec.dot(&xv) + data.lu.dot(&uv) + self.rvec.dot(&uv))
+        0.5 * (dot(lx, x) + dot(self.qvec.as_slice(), x) + dot(lu, u) + dot(self.rvec.as_slice(), u))
     }
 }
 
@@ -206,9 +241,11 @@ impl ActionModel for LqrModel {
     }
     /// `x⁺ = A x + B u + f` and `ℓ(x, u)`; also leaves `Lx`, `Lu` in the data.
     fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
-        data.xnext.copy_from(&self.f);
-        data.xnext.gemv(1.0, &self.a, &vview(x), 1.0);
-        data.xnext.gemv(1.0, &self.b, &vview(u), 1.0);
+        let nx = self.nx();
+        let xn = data.xnext.as_mut_slice();
+        xn.copy_from_slice(self.f.as_slice());
+        axpy_columns(self.ab.as_slice(), nx, 0, 0, x, xn);
+        axpy_columns(self.ab.as_slice(), nx, 0, nx, u, xn);
         data.cost = self.cost_and_gradient(data, x, Some(u));
     }
     /// Nothing to do: `Lx`, `Lu` were computed by `calc` at this point and the other blocks are

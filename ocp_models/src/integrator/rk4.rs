@@ -95,11 +95,11 @@ impl ActionModel for Rk4 {
         let ws = workspace::<Rk4Workspace>(&mut data.workspace);
         let (nv, dt, c) = (self.base.model.nv(), self.base.dt, self.c());
         ws.ys[0].as_mut_slice().copy_from_slice(x);
-        for s in 0..4 {
+        for (s, &cs) in c.iter().enumerate() {
             if s > 0 {
                 let y = &mut ws.ys[s];
                 y.as_mut_slice().copy_from_slice(x);
-                y.axpy(c[s], &ws.ks[s - 1], 1.0);
+                y.axpy(cs, &ws.ks[s - 1], 1.0);
             }
             self.base.model.calc(&mut ws.stages[s], ws.ys[s].as_slice(), u);
             let (y, k) = (&ws.ys[s], &mut ws.ks[s]);
@@ -107,8 +107,8 @@ impl ActionModel for Rk4 {
             k.rows_mut(nv, nv).copy_from(&ws.stages[s].a);
         }
         data.xnext.as_mut_slice().copy_from_slice(x);
-        for s in 0..4 {
-            data.xnext.axpy(dt / 6.0 * B[s], &ws.ks[s], 1.0);
+        for (b, k) in B.iter().zip(&ws.ks) {
+            data.xnext.axpy(dt / 6.0 * b, k, 1.0);
         }
         data.cost = dt * ws.stages[0].cost;
     }

@@ -1,0 +1,245 @@
+//! Activations, residuals, residual costs and cost sums, through a cost-only action model.
+
+mod common;
+
+use common::*;
+use nalgebra::{DMatrix, DVector};
+use ocp_core::{check_action_model, CheckOptions, OcpError, StateManifold, VectorState};
+use ocp_models::*;
+use std::sync::Arc;
+
+const NX: usize = 4;
+const NU: usize = 3;
+
+fn state() -> Arc<dyn StateManifold> {
+    Arc::new(VectorState::new(NX))
+}
+
+/// An affine residual of size `nr` with random `C`, `D`, `e`.
+fn linear(nr: usize, seed: u64) -> Arc<LinearResidual> {
+    let mut r = rng(seed);
+    Arc::new(
+        LinearResidual::new(random_mat(&mut r, nr, NX), random_mat(&mut r, nr, NU), random_vec(&mut r, nr, 0.5))
+            .unwrap(),
+    )
+}
+
+fn cost_model(residual: Arc<dyn Residual>, activation: Arc<dyn Activation>) -> CostModel {
+    CostModel { cost: Arc::new(ResidualCost::new(residual, activation).unwrap()) }
+}
+
+#[test]
+fn quadratic_activation_on_every_residual() {
+    let s = state();
+    let xref = DVector::from_vec(vec![0.1, -0.2, 0.3, 0.4]);
+    let residuals: Vec<Arc<dyn Residual>> = vec![
+        Arc::new(StateResidual::new(s.clone(), xref, NU).unwrap()),
+        Arc::new(ControlResidual::new(s.clone(), DVector::from_vec(vec![0.5, -1.0, 2.0])).unwrap()),
+        linear(5, 1),
+    ];
+    for (k, res) in residuals.into_iter().enumerate() {
+        let nr = res.nr();
+        check_model(&cost_model(res, Arc::new(QuadraticActivation::new(nr))), 100 + k as u64);
+    }
+}
+
+#[test]
+fn weighted_quadratic_activation() {
+    let w = DVector::from_vec(vec![1.0, 0.0, 3.5, 10.0, 0.2]);
+    check_model(&cost_model(linear(5, 2), Arc::new(WeightedQuadraticActivation::new(w).unwrap())), 200);
+}
+
+#[test]
+fn smooth_abs_activation_default_and_small_eps() {
+    check_model(&cost_model(linear(5, 3), Arc::new(SmoothAbsActivation::new(5))), 300);
+    let a = SmoothAbsActivation::with_eps(5, 1e-2).unwrap();
+    check_model(&cost_model(linear(5, 4), Arc::new(a)), 301);
+    assert!((SmoothAbsActivation::new(2).calc(&[0.0, 0.0]) - 2.0).abs() < 1e-15);
+    assert!((SmoothAbsActivation::new(1).calc(&[3.0]) - 10f64.sqrt()).abs() < 1e-15);
+}
+
+#[test]
+fn barrier_activation_covers_below_inside_and_above() {
+    let lb = DVector::from_vec(vec![-0.4, -0.2, -0.5, f64::NEG_INFINITY, -0.3]);
+    let ub = DVector::from_vec(vec![0.4, 0.1, 0.5, 0.3, f64::INFINITY]);
+    let barrier = Arc::new(QuadraticBarrierActivation::new(lb.clone(), ub.clone()).unwrap());
+    let res = linear(5, 5);
+    let model = cost_model(res.clone(), barrier.clone());
+    let mut r = rng(500);
+    let mut data = res.create_data();
+    let (mut below, mut inside, mut above) = (0, 0, 0);
+    for _ in 0..3 * POINTS {
+        let x = random_vec(&mut r, NX, 0.6);
+        let u = random_vec(&mut r, NU, 0.6);
+        check_action_model(&model, x.as_slice(), u.as_slice(), &CheckOptions::default()).unwrap().assert_passed();
+        res.calc(&mut data, x.as_slice(), u.as_slice());
+        for i in 0..5 {
+            let ri = data.r[i];
+            if ri < lb[i] {
+                below += 1;
+            } else if ri > ub[i] {
+                above += 1;
+            } else {
+                inside += 1;
+            }
+        }
+        // The value is the formula's.
+        let expect: f64 = (0..5)
+            .map(|i| 0.5 * (data.r[i] - ub[i]).max(0.0).powi(2) + 0.5 * (data.r[i] - lb[i]).min(0.0).powi(2))
+            .sum();
+        assert!((barrier.calc(data.r.as_slice()) - expect).abs() < 1e-14);
+    }
+    assert!(
+        below >= 10 && inside >= 10 && above >= 10,
+        "branch coverage: {below} below, {inside} inside, {above} above"
+    );
+    // Entirely inside: zero cost and zero derivatives.
+    let (mut ar, mut arr) = (DVector::zeros(5), DMatrix::zeros(5, 5));
+    barrier.calc_diff(&[0.0; 5], &mut ar, &mut arr);
+    assert_eq!(barrier.calc(&[0.0; 5]), 0.0);
+    assert!(ar.iter().chain(arr.iter()).all(|&a| a == 0.0));
+}
+
+#[test]
+fn barrier_with_lb_above_ub_is_infeasible() {
+    let err = QuadraticBarrierActivation::new(DVector::from_vec(vec![0.0, 2.0]), DVector::from_vec(vec![1.0, 1.0]))
+        .unwrap_err();
+    assert_eq!(
+        err,
+        OcpError::InfeasibleBounds {
+            location: ocp_core::Location::Item("the quadratic barrier activation"),
+            index: 1,
+            lb: 2.0,
+            ub: 1.0
+        }
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains("the quadratic barrier activation") && msg.contains("[1] = 2 > ") && msg.contains("= 1"),
+        "{msg}"
+    );
+    let err = QuadraticBarrierActivation::new(DVector::zeros(2), DVector::zeros(3)).unwrap_err();
+    assert!(err.to_string().contains("ub of the quadratic barrier activation has size 3, expected 2"), "{err}");
+    let err = QuadraticBarrierActivation::new(DVector::from_vec(vec![f64::NAN]), DVector::zeros(1)).unwrap_err();
+    assert!(matches!(err, OcpError::NonFinite { .. }));
+}
+
+#[test]
+fn activation_and_residual_input_validation() {
+    assert!(WeightedQuadraticActivation::new(DVector::from_vec(vec![1.0, -1.0]))
+        .unwrap_err()
+        .to_string()
+        .contains("negative"));
+    assert!(matches!(
+        WeightedQuadraticActivation::new(DVector::from_vec(vec![f64::NAN])),
+        Err(OcpError::NonFinite { .. })
+    ));
+    assert!(SmoothAbsActivation::with_eps(2, 0.0).unwrap_err().to_string().contains("ε of the smooth-abs activation"));
+    let err = StateResidual::new(state(), DVector::zeros(3), NU).unwrap_err();
+    assert!(err.to_string().contains("x_ref of the state residual has size 3, expected 4"), "{err}");
+    let err = LinearResidual::new(DMatrix::zeros(2, 4), DMatrix::zeros(3, 1), DVector::zeros(2)).unwrap_err();
+    assert!(err.to_string().contains("rows of D of the linear residual has size 3, expected 2"), "{err}");
+    let err = ResidualCost::new(linear(5, 1), Arc::new(QuadraticActivation::new(4))).err().unwrap();
+    assert!(err.to_string().contains("activation nr of the residual cost has size 4, expected 5"), "{err}");
+}
+
+fn sum_of_everything() -> CostSum {
+    let s = state();
+    let barrier =
+        QuadraticBarrierActivation::new(DVector::from_element(3, -0.3), DVector::from_element(3, 0.2)).unwrap();
+    CostSum::new(s.clone(), NU)
+        .with(
+            "state",
+            Arc::new(
+                ResidualCost::new(Arc::new(StateResidual::zero(s.clone(), NU)), Arc::new(QuadraticActivation::new(NX)))
+                    .unwrap(),
+            ),
+            2.0,
+        )
+        .unwrap()
+        .with(
+            "control",
+            Arc::new(ResidualCost::new(Arc::new(ControlResidual::zero(s.clone(), NU)), Arc::new(barrier)).unwrap()),
+            0.5,
+        )
+        .unwrap()
+        .with(
+            "l1",
+            Arc::new(
+                ResidualCost::new(linear(2, 7), Arc::new(SmoothAbsActivation::with_eps(2, 0.1).unwrap())).unwrap(),
+            ),
+            3.0,
+        )
+        .unwrap()
+}
+
+#[test]
+fn cost_sum_passes_the_checker_with_items_on_and_off() {
+    let mut sum = sum_of_everything();
+    check_model(&CostModel { cost: Arc::new(sum_of_everything()) }, 600);
+    sum.set_active("state", false).unwrap();
+    sum.set_weight("l1", -1.5).unwrap();
+    check_model(&CostModel { cost: Arc::new(sum) }, 601);
+}
+
+#[test]
+fn cost_sum_value_is_the_weighted_sum_of_active_items() {
+    let s = state();
+    let quad = |_: f64| {
+        Arc::new(
+            ResidualCost::new(Arc::new(StateResidual::zero(s.clone(), NU)), Arc::new(QuadraticActivation::new(NX)))
+                .unwrap(),
+        ) as Arc<dyn Cost>
+    };
+    let mut sum = CostSum::new(s.clone(), NU);
+    sum.add("a", quad(1.0), 2.0).unwrap();
+    sum.add("b", quad(1.0), 3.0).unwrap();
+    let x = [1.0, 2.0, 0.0, 0.0];
+    let mut d = sum.create_data();
+    assert!((sum.calc(&mut d, &x, &[0.0; NU]) - 5.0 * 2.5).abs() < 1e-14);
+    sum.set_active("b", false).unwrap();
+    assert!((sum.calc(&mut d, &x, &[0.0; NU]) - 2.0 * 2.5).abs() < 1e-14);
+    let names: Vec<_> = sum.items().map(|(n, w, a)| (n.to_string(), w, a)).collect();
+    assert_eq!(names, vec![("a".to_string(), 2.0, true), ("b".to_string(), 3.0, false)]);
+    // Errors.
+    let err = sum.add("a", quad(1.0), 1.0).unwrap_err();
+    assert!(err.to_string().contains("already has a cost named 'a'"), "{err}");
+    assert!(sum.set_active("nope", true).unwrap_err().to_string().contains("no cost named 'nope'"));
+    assert!(matches!(sum.add("c", quad(1.0), f64::NAN), Err(OcpError::NonFinite { .. })));
+    let other = Arc::new(
+        ResidualCost::new(Arc::new(StateResidual::zero(s.clone(), 1)), Arc::new(QuadraticActivation::new(NX))).unwrap(),
+    );
+    let err = sum.add("c", other, 1.0).unwrap_err();
+    assert!(err.to_string().contains("cost nu of the cost sum has size 1, expected 3"), "{err}");
+    assert_eq!(sum.len(), 2);
+}
+
+#[test]
+fn cost_sums_nest() {
+    let inner = sum_of_everything();
+    let outer = CostSum::new(state(), NU)
+        .with("inner", Arc::new(inner), 0.7)
+        .unwrap()
+        .with("again", Arc::new(sum_of_everything()), 0.3)
+        .unwrap();
+    check_model(&CostModel { cost: Arc::new(outer) }, 700);
+}
+
+#[test]
+fn state_residual_on_a_product_manifold() {
+    let s: Arc<dyn StateManifold> = Arc::new(ocp_core::ProductState::augmented(Arc::new(VectorState::new(2)), 2));
+    let res = StateResidual::new(s.clone(), DVector::from_vec(vec![0.3, 0.1, -0.2, 0.5]), 1).unwrap();
+    let w = WeightedQuadraticActivation::new(DVector::from_vec(vec![1.0, 2.0, 3.0, 4.0])).unwrap();
+    check_model(&CostModel { cost: Arc::new(ResidualCost::new(Arc::new(res), Arc::new(w)).unwrap()) }, 800);
+}
+
+#[test]
+fn stage_costs_tracking_validates_sizes() {
+    let err =
+        StageCosts::tracking(state(), DVector::zeros(NX), DVector::zeros(3), DVector::zeros(NU), DVector::zeros(NX))
+            .err()
+            .unwrap();
+    assert!(err.to_string().contains("state weights of the tracking costs has size 3, expected 4"), "{err}");
+    let err = StageCosts::new(CostSum::new(state(), 2), CostSum::new(state(), 1)).err().unwrap();
+    assert!(err.to_string().contains("terminal cost nu"), "{err}");
+}
