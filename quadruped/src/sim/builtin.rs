@@ -1,0 +1,435 @@
+//! The built-in simulator: floating-base rigid-body dynamics with spherical point feet on flat ground.
+//!
+//! # Time stepping (Moreau–Jean midpoint scheme, velocity level)
+//! Each substep of length `h` (control period / substeps, torques held):
+//! 1. `q_m = q_k ⊕ (h/2)·v_k` (SE(3) exponential for the base);
+//! 2. at `q_m`: `M` by CRBA, `h(q_m, v_k)` by RNEA, foot gaps `φ_c` and contact-point Jacobians `J_c`;
+//! 3. implicit joint damping `B = diag(0₆, b)`: `M̃ = M + h·B`,
+//!    free velocity `v_free = v_k + h·M̃⁻¹(τ + τ_ext − h − B v_k)`;
+//! 4. contact impulses `λ` from [`super::contact::solve_pgs`] with `G = J M̃⁻¹ Jᵀ`, `w = J v_free` and
+//!    allowed normal velocity `b_n = −2φ/h` for `φ ≥ 0` (the gap may close exactly by the end of the
+//!    step, so there is no first-order penetration) and `b_n = −2κφ/h` for `φ < 0` (recovery);
+//! 5. `v_{k+1} = v_free + M̃⁻¹Jᵀλ`, `q_{k+1} = q_m ⊕ (h/2)·v_{k+1}`.
+//!
+//! Properties used by the tests: with constant acceleration the position update
+//! `(v_k + v_{k+1})·h/2` is exact, so free fall matches `½gt²` to round-off; impacts are perfectly
+//! inelastic (restitution 0) and friction dissipative, so contacts remove energy; sticking contacts
+//! have exactly zero post-step contact velocity (up to the PGS tolerance), so a standing robot does not
+//! creep. The scheme needs no stiffness/damping constants (unlike a spring–damper contact), which is
+//! why one 0.5 ms substep pair per 1 ms suffices and 1 s of standing runs in a few ms.
+//!
+//! The contact point of a foot is the lowest material point of its sphere, `p_c = p_foot − r·ẑ`, so a
+//! sticking foot rolls without slipping. Only the feet collide with the ground.
+//!
+//! No heap allocation happens after [`BuiltinSimulator::new`].
+
+use nalgebra::{DMatrix, Vector3};
+
+use super::config::SimConfig;
+use super::contact::solve_pgs;
+use super::error::SimError;
+use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
+use crate::robot::{
+    base_placement, cholesky_in_place, cholesky_solve_in_place, crba, frame_jacobian_into, integrate,
+    nonlinear_effects, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
+};
+
+const MAX_WRENCHES: usize = 8;
+
+/// Built-in simulator for a floating-base [`Model`] with spherical feet (see the module docs).
+#[derive(Clone, Debug)]
+pub struct BuiltinSimulator {
+    model: Model,
+    data: Data,
+    config: SimConfig,
+    feet: Vec<usize>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    q_mid: Vec<f64>,
+    q_save: Vec<f64>,
+    v_save: Vec<f64>,
+    tau_applied: Vec<f64>,
+    gen_force: Vec<f64>,
+    m_tilde: DMatrix<f64>,
+    jac6: DMatrix<f64>,
+    jpoint: DMatrix<f64>,
+    /// Rows `3c..3c+3`: contact-point Jacobian of the c-th active contact.
+    jc: DMatrix<f64>,
+    /// Columns `3c..3c+3`: `M̃⁻¹ J_cᵀ`.
+    y: DMatrix<f64>,
+    g: DMatrix<f64>,
+    col: Vec<f64>,
+    w: Vec<f64>,
+    u: Vec<f64>,
+    lambda: Vec<f64>,
+    bias: Vec<f64>,
+    active: Vec<usize>,
+    warm: Vec<[f64; 3]>,
+    impulse_sum: Vec<Vector3<f64>>,
+    contacts: Vec<ContactState>,
+    wrenches: [Option<BaseWrench>; MAX_WRENCHES],
+    time: f64,
+    steps: u64,
+    fallen: bool,
+    last_pgs_iterations: usize,
+}
+
+impl BuiltinSimulator {
+    /// Builds a simulator for `model` whose feet are the frames named in `feet`, validating `config`.
+    /// The initial state is the model's neutral configuration at rest.
+    pub fn new(model: Model, feet: &[&str], config: SimConfig) -> Result<Self, SimError> {
+        let max_effort = model.effort_limits().fold(f64::INFINITY, f64::min);
+        config.validate(max_effort)?;
+        let feet: Vec<usize> = feet.iter().map(|f| model.frame_id(f)).collect::<Result<_, _>>()?;
+        let (nq, nv, nj, nc) = (model.nq, model.nv, model.n_joints(), feet.len());
+        let data = Data::new(&model);
+        let mut q = vec![0.0; nq];
+        q[6] = 1.0;
+        let contacts = feet
+            .iter()
+            .map(|&frame| ContactState {
+                frame,
+                position: Vector3::zeros(),
+                force: Vector3::zeros(),
+                active: false,
+                gap: f64::INFINITY,
+            })
+            .collect();
+        let mut sim = Self {
+            data,
+            config,
+            q_mid: q.clone(),
+            q_save: q.clone(),
+            q,
+            v: vec![0.0; nv],
+            v_save: vec![0.0; nv],
+            tau_applied: vec![0.0; nj],
+            gen_force: vec![0.0; nv],
+            m_tilde: DMatrix::zeros(nv, nv),
+            jac6: DMatrix::zeros(6, nv),
+            jpoint: DMatrix::zeros(3, nv),
+            jc: DMatrix::zeros(3 * nc, nv),
+            y: DMatrix::zeros(nv, 3 * nc),
+            g: DMatrix::zeros(3 * nc, 3 * nc),
+            col: vec![0.0; nv],
+            w: vec![0.0; 3 * nc],
+            u: vec![0.0; 3 * nc],
+            lambda: vec![0.0; 3 * nc],
+            bias: vec![0.0; nc],
+            active: Vec::with_capacity(nc),
+            warm: vec![[0.0; 3]; nc],
+            impulse_sum: vec![Vector3::zeros(); nc],
+            contacts,
+            wrenches: [None; MAX_WRENCHES],
+            time: 0.0,
+            steps: 0,
+            fallen: false,
+            last_pgs_iterations: 0,
+            feet,
+            model,
+        };
+        let (q0, v0) = (sim.q.clone(), sim.v.clone());
+        sim.reset(&q0, &v0)?;
+        Ok(sim)
+    }
+
+    /// Solo-12 with its four feet (`FL_FOOT`, `FR_FOOT`, `HL_FOOT`, `HR_FOOT`).
+    pub fn solo12(config: SimConfig) -> Result<Self, SimError> {
+        Self::new(solo12(), &crate::robot::solo12::FOOT_FRAMES, config)
+    }
+
+    /// The model being simulated.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// PGS sweeps used in the last substep that had contacts (diagnostics).
+    pub fn last_pgs_iterations(&self) -> usize {
+        self.last_pgs_iterations
+    }
+
+    fn external_wrench(&mut self, t: f64) {
+        self.gen_force[..6].iter_mut().for_each(|x| *x = 0.0);
+        let rot = self.data.o_m_i[0].rotation;
+        for w in self.wrenches.iter().flatten() {
+            if t >= w.start && t < w.start + w.duration {
+                let (f, n) = match w.frame {
+                    WrenchFrame::Base => (w.force, w.torque),
+                    WrenchFrame::World => (rot.tr_mul(&w.force), rot.tr_mul(&w.torque)),
+                };
+                for k in 0..3 {
+                    self.gen_force[k] += f[k];
+                    self.gen_force[3 + k] += n[k];
+                }
+            }
+        }
+    }
+
+    fn substep(&mut self, h: f64) -> Result<(), SimError> {
+        let nv = self.model.nv;
+        let r = self.config.contact.foot_radius;
+        integrate(&self.model, &self.q, &self.v, 0.5 * h, &mut self.q_mid)?;
+        crba(&self.model, &mut self.data, &self.q_mid)?;
+        nonlinear_effects(&self.model, &mut self.data, &self.q_mid, &self.v)?;
+        self.external_wrench(self.time + 0.5 * h);
+        // M̃ = M + h B and its Cholesky factor.
+        self.m_tilde.copy_from(&self.data.mass_matrix);
+        let b = self.config.joint_damping;
+        for k in 6..nv {
+            self.m_tilde[(k, k)] += h * b;
+        }
+        cholesky_in_place(&mut self.m_tilde)?;
+        // Free velocity.
+        for k in 0..nv {
+            let damp = if k >= 6 { b * self.v[k] } else { 0.0 };
+            let tau = if k >= 6 { self.tau_applied[k - 6] } else { 0.0 };
+            self.col[k] = tau + self.gen_force[k] - self.data.nle[k] - damp;
+        }
+        cholesky_solve_in_place(&self.m_tilde, &mut self.col);
+        for k in 0..nv {
+            self.v[k] += h * self.col[k];
+        }
+        // Contacts.
+        self.active.clear();
+        let margin = self.config.contact.activation_margin;
+        let kappa = self.config.contact.penetration_recovery;
+        for (c, &frame) in self.feet.iter().enumerate() {
+            let p = self.data.o_m_f[frame].translation;
+            let gap = p.z - r;
+            self.contacts[c].gap = gap;
+            self.contacts[c].active = false;
+            if gap >= margin {
+                self.warm[c] = [0.0; 3];
+                continue;
+            }
+            let a = self.active.len();
+            frame_jacobian_into(&self.model, &self.data, frame, ReferenceFrame::LocalWorldAligned, &mut self.jac6)?;
+            shifted_point_jacobian(&self.jac6, &Vector3::new(0.0, 0.0, -r), &mut self.jpoint)?;
+            for row in 0..3 {
+                for k in 0..nv {
+                    self.jc[(3 * a + row, k)] = self.jpoint[(row, k)];
+                }
+                self.lambda[3 * a + row] = self.warm[c][row];
+            }
+            self.bias[a] = if gap >= 0.0 { -2.0 * gap / h } else { -2.0 * kappa * gap / h };
+            self.active.push(c);
+        }
+        let na = self.active.len();
+        if na > 0 {
+            let n = 3 * na;
+            for j in 0..n {
+                for k in 0..nv {
+                    self.col[k] = self.jc[(j, k)];
+                }
+                cholesky_solve_in_place(&self.m_tilde, &mut self.col);
+                for k in 0..nv {
+                    self.y[(k, j)] = self.col[k];
+                }
+            }
+            for i in 0..n {
+                let mut s = 0.0;
+                for k in 0..nv {
+                    s += self.jc[(i, k)] * self.v[k];
+                }
+                self.w[i] = s;
+                for j in i..n {
+                    let mut s = 0.0;
+                    for k in 0..nv {
+                        s += self.jc[(i, k)] * self.y[(k, j)];
+                    }
+                    self.g[(i, j)] = s;
+                    self.g[(j, i)] = s;
+                }
+            }
+            let rep = solve_pgs(
+                na,
+                &self.g,
+                &self.w,
+                &self.bias,
+                self.config.contact.friction,
+                &mut self.lambda,
+                &mut self.u,
+                self.config.contact.max_iterations,
+                self.config.contact.tolerance,
+            );
+            self.last_pgs_iterations = rep.iterations;
+            for j in 0..n {
+                let l = self.lambda[j];
+                if l != 0.0 {
+                    for k in 0..nv {
+                        self.v[k] += self.y[(k, j)] * l;
+                    }
+                }
+            }
+            for (a, &c) in self.active.iter().enumerate() {
+                let l = [self.lambda[3 * a], self.lambda[3 * a + 1], self.lambda[3 * a + 2]];
+                self.warm[c] = l;
+                self.impulse_sum[c] += Vector3::new(l[0], l[1], l[2]);
+                self.contacts[c].active = l[2] > 0.0;
+            }
+        }
+        integrate(&self.model, &self.q_mid, &self.v, 0.5 * h, &mut self.q)?;
+        self.time += h;
+        Ok(())
+    }
+
+    fn check_fall(&mut self) -> Result<(), SimError> {
+        let m = base_placement(&self.model, &self.q)?;
+        let up = m.rotation[(2, 2)];
+        if m.translation.z < self.config.fall.min_base_height || up < self.config.fall.max_tilt.cos() {
+            self.fallen = true;
+        }
+        Ok(())
+    }
+}
+
+impl Simulator for BuiltinSimulator {
+    fn nq(&self) -> usize {
+        self.model.nq
+    }
+    fn nv(&self) -> usize {
+        self.model.nv
+    }
+    fn nu(&self) -> usize {
+        self.model.n_joints()
+    }
+    fn control_period(&self) -> f64 {
+        self.config.control_period
+    }
+
+    fn reset(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError> {
+        if q.len() != self.model.nq {
+            return Err(SimError::WrongSize { what: "q", expected: self.model.nq, got: q.len() });
+        }
+        if v.len() != self.model.nv {
+            return Err(SimError::WrongSize { what: "v", expected: self.model.nv, got: v.len() });
+        }
+        if !q.iter().chain(v).all(|x| x.is_finite()) {
+            return Err(SimError::NonFinite { what: "state" });
+        }
+        base_placement(&self.model, q)?;
+        self.q.copy_from_slice(q);
+        let n = nalgebra::Vector4::new(q[3], q[4], q[5], q[6]).norm();
+        for k in 3..7 {
+            self.q[k] /= n;
+        }
+        self.v.copy_from_slice(v);
+        self.time = 0.0;
+        self.steps = 0;
+        self.fallen = false;
+        self.wrenches = [None; MAX_WRENCHES];
+        self.tau_applied.iter_mut().for_each(|x| *x = 0.0);
+        self.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
+        crate::robot::forward_kinematics(&self.model, &mut self.data, &self.q)?;
+        for (c, &frame) in self.feet.iter().enumerate() {
+            let p = self.data.o_m_f[frame].translation;
+            self.contacts[c].position = p;
+            self.contacts[c].gap = p.z - self.config.contact.foot_radius;
+            self.contacts[c].force = Vector3::zeros();
+            self.contacts[c].active = false;
+        }
+        self.check_fall()
+    }
+
+    fn step(&mut self, tau: &[f64]) -> Result<(), SimError> {
+        let nj = self.model.n_joints();
+        if tau.len() != nj {
+            return Err(SimError::WrongSize { what: "tau", expected: nj, got: tau.len() });
+        }
+        if !tau.iter().all(|x| x.is_finite()) {
+            return Err(SimError::NonFinite { what: "tau" });
+        }
+        let lim = self.config.torque_limit;
+        for (a, &t) in self.tau_applied.iter_mut().zip(tau) {
+            *a = t.clamp(-lim, lim);
+        }
+        self.q_save.copy_from_slice(&self.q);
+        self.v_save.copy_from_slice(&self.v);
+        let t0 = self.time;
+        self.impulse_sum.iter_mut().for_each(|s| *s = Vector3::zeros());
+        let ns = self.config.substeps;
+        let h = self.config.control_period / ns as f64;
+        let mut result = Ok(());
+        for _ in 0..ns {
+            result = self.substep(h);
+            if result.is_err() {
+                break;
+            }
+        }
+        let finite = self.q.iter().chain(&self.v).all(|x| x.is_finite());
+        if result.is_err() || !finite {
+            self.q.copy_from_slice(&self.q_save);
+            self.v.copy_from_slice(&self.v_save);
+            self.time = t0;
+            self.fallen = true;
+            return match result {
+                Err(e) => Err(e),
+                Ok(()) => Err(SimError::Diverged { time: t0 }),
+            };
+        }
+        self.steps += 1;
+        // Re-anchor time on the step counter to avoid drift of repeated additions.
+        self.time = self.steps as f64 * self.config.control_period;
+        crate::robot::forward_kinematics(&self.model, &mut self.data, &self.q)?;
+        let dt = self.config.control_period;
+        for (c, &frame) in self.feet.iter().enumerate() {
+            let p = self.data.o_m_f[frame].translation;
+            self.contacts[c].position = p;
+            self.contacts[c].gap = p.z - self.config.contact.foot_radius;
+            self.contacts[c].force = self.impulse_sum[c] / dt;
+        }
+        let end = self.time;
+        for w in self.wrenches.iter_mut() {
+            if matches!(w, Some(x) if x.start + x.duration <= end) {
+                *w = None;
+            }
+        }
+        self.check_fall()
+    }
+
+    fn apply_base_wrench(&mut self, wrench: BaseWrench) -> Result<(), SimError> {
+        let finite = wrench.force.iter().chain(wrench.torque.iter()).all(|x| x.is_finite())
+            && wrench.start.is_finite()
+            && wrench.duration.is_finite();
+        if !finite {
+            return Err(SimError::NonFinite { what: "wrench" });
+        }
+        if wrench.duration <= 0.0 {
+            return Err(SimError::InvalidParameter("wrench duration must be > 0".into()));
+        }
+        match self.wrenches.iter_mut().find(|w| w.is_none()) {
+            Some(slot) => {
+                *slot = Some(wrench);
+                Ok(())
+            }
+            None => Err(SimError::TooManyWrenches(MAX_WRENCHES)),
+        }
+    }
+
+    fn clear_wrenches(&mut self) {
+        self.wrenches = [None; MAX_WRENCHES];
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn q(&self) -> &[f64] {
+        &self.q
+    }
+    fn v(&self) -> &[f64] {
+        &self.v
+    }
+    fn applied_torques(&self) -> &[f64] {
+        &self.tau_applied
+    }
+    fn contacts(&self) -> &[ContactState] {
+        &self.contacts
+    }
+    fn has_fallen(&self) -> bool {
+        self.fallen
+    }
+}
