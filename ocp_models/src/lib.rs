@@ -28,6 +28,8 @@
 //! check_action_model(&model, &[0.3, -0.2], &[0.5], &CheckOptions::default()).unwrap().assert_passed();
 //! ```
 
+#![deny(missing_docs)]
+
 pub mod activation;
 pub mod cost;
 pub mod cost_sum;
