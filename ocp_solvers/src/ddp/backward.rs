@@ -140,6 +140,36 @@ fn box_gains(
     true
 }
 
+/// `Vxx = Qxx − Quxᵀ K` (lower triangle, then mirrored) `+ preg·I`.
+fn value_hessian(nw: &NodeWork, vxx: &mut DMatrix<f64>, kf: &DMatrix<f64>, ndx: usize, preg: f64) {
+    let nu = nw.nu;
+    vxx.copy_from(&nw.q.view((0, 0), (ndx, ndx)));
+    triangular::matmul(
+        fm(vxx),
+        BlockStructure::TriangularLower,
+        Accum::Add,
+        fr(&nw.q).submatrix(ndx, 0, nu, ndx).transpose(),
+        BlockStructure::Rectangular,
+        fr(kf),
+        BlockStructure::Rectangular,
+        -1.0,
+        Par::Seq,
+    );
+    symmetrize_from_lower(vxx);
+    for i in 0..ndx {
+        vxx[(i, i)] += preg;
+    }
+}
+
+/// The node's quadratic model is trusted when `min diag(Vxx) ≥ −max diag|Qxx|`. With `Quu` positive
+/// definite, `Vxx = Qxx − QxuQuu⁻¹Qux` is the Schur complement of `Q`, so it is positive
+/// semidefinite whenever `Q` is; a diagonal entry below `−max|Qxx_ii|` means `Q` is strongly
+/// indefinite or `Quu` nearly singular (huge gains) and would poison every node upstream.
+fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, ndx: usize) -> bool {
+    let scale = (0..ndx).fold(0.0f64, |m, i| m.max(nw.q[(i, i)].abs()));
+    (0..ndx).all(|i| vxx[(i, i)] >= -scale)
+}
+
 impl DdpSolver {
     /// Backward pass from the terminal node, with node-local shifts where `Quu + preg·I` is not
     /// positive definite (the pass continues from that node instead of restarting).
@@ -193,7 +223,12 @@ impl DdpSolver {
                     None => unconstrained_gains(nw, ndx, shift, &mut ms),
                 };
                 if ok {
-                    break;
+                    kfb[t].copy_from(&nw.rhs.view((0, 0), (nu, ndx)));
+                    kff[t].copy_from(&nw.rhs.column(ndx));
+                    value_hessian(nw, vxx_t, &kfb[t], ndx, preg);
+                    if convex_enough(nw, vxx_t, ndx) {
+                        break;
+                    }
                 }
                 local = if local == 0.0 { 10.0 * preg.max(options.reg_min) } else { local * options.reg_incfactor };
                 shift = preg + local;
@@ -202,26 +237,7 @@ impl DdpSolver {
                 }
             }
             imp.max_shift = imp.max_shift.max(local);
-            kfb[t].copy_from(&nw.rhs.view((0, 0), (nu, ndx)));
-            kff[t].copy_from(&nw.rhs.column(ndx));
             let (kf, kk) = (&kfb[t], &kff[t]);
-            // Vxx = Qxx − Quxᵀ K (lower triangle, then mirrored) + preg·I
-            vxx_t.copy_from(&nw.q.view((0, 0), (ndx, ndx)));
-            triangular::matmul(
-                fm(vxx_t),
-                BlockStructure::TriangularLower,
-                Accum::Add,
-                fr(&nw.q).submatrix(ndx, 0, nu, ndx).transpose(),
-                BlockStructure::Rectangular,
-                fr(kf),
-                BlockStructure::Rectangular,
-                -1.0,
-                Par::Seq,
-            );
-            symmetrize_from_lower(vxx_t);
-            for i in 0..ndx {
-                vxx_t[(i, i)] += preg;
-            }
             // Vx = Qx − Quxᵀ k + Kᵀ (Quu k − Qu)   (the last term vanishes without active bounds)
             vx_t.copy_from(&nw.qv.rows(0, ndx));
             vx_t.gemv_tr(-1.0, &nw.q.view((ndx, 0), (nu, ndx)), kk, 1.0);

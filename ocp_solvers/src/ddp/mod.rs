@@ -50,11 +50,14 @@ impl SolverKind {
 ///    `d1 += −Σ Vx·f + dv`, `d2 += Σ fᵀVxx f − 2dv`), Crocoddyl's acceptance tests;
 /// 5. regularisation schedule: ÷10 after a step `> th_stepdec`, ×10 after `≤ th_stepinc`.
 ///
-/// **Regularisation when `Quu` is not positive definite**: instead of discarding the whole
+/// **Regularisation when a node's quadratic model is not convex**: instead of discarding the whole
 /// backward pass and starting again with a larger `preg` (Crocoddyl may do this several times
-/// per iteration), the failing node alone is re-factorised with a node-local shift
+/// per iteration), only the failing node is recomputed, with a node-local shift
 /// `Quu + (preg + μ)·I`, `μ` growing ×10 from `10·max(preg, reg_min)`, and the pass continues.
-/// The largest `μ` used becomes the floor of `preg` for the next iteration.
+/// A node fails when `Quu` is not positive definite or when the resulting `Vxx` has a diagonal
+/// entry below `−max|diag Qxx|` (then `Q` is strongly indefinite or `Quu` nearly singular: the
+/// gains would be huge and every upstream node poisoned). The largest `μ` used becomes the floor
+/// of `preg` for the next iteration.
 ///
 /// **Box variants**: the box QP is solved at every node in every iteration (the anchor only
 /// does so once the iterate is feasible, which on a bound-active LQR from a feasible start costs
