@@ -70,6 +70,9 @@ impl ShootingProblem {
             return Err(OcpError::EmptyHorizon);
         }
         let (nx, ndx) = (terminal.state().nx(), terminal.state().ndx());
+        if ndx == 0 {
+            return Err(OcpError::InvalidArgument("the state manifold has no dimensions (ndx = 0)".into()));
+        }
         validate_model(terminal.as_ref(), Location::Terminal, nx, ndx)?;
         for (k, m) in running.iter().enumerate() {
             validate_model(m.as_ref(), Location::Node(k), nx, ndx)?;

@@ -72,7 +72,7 @@ pub fn format_row(i: &IterationInfo) -> String {
 
 impl Callback for VerboseCallback {
     fn on_iteration(&mut self, info: &IterationInfo) {
-        if info.iter % 10 == 0 {
+        if info.iter.is_multiple_of(10) {
             let _ = writeln!(self.out, "{VERBOSE_HEADER}");
         }
         let _ = writeln!(self.out, "{}", format_row(info));

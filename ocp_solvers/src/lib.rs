@@ -14,7 +14,7 @@
 mod box_qp;
 mod callback;
 mod ddp;
-mod dense;
+mod kernels;
 mod kkt;
 mod options;
 mod solver;

@@ -1,16 +1,13 @@
 //! Preallocated buffers of the DDP family, sized per node from the problem's shapes.
 
 use crate::box_qp::BoxQp;
-use faer::dyn_stack::MemBuffer;
-use faer::linalg::cholesky::llt;
-use faer::Par;
 use ocp_core::{DMatrix, DVector, ShootingProblem};
 
 /// Buffers of one running node with `nu` controls.
 pub(crate) struct NodeWork {
     pub nu: usize,
-    /// `[Fx Fu]`, `ndx × (ndx + nu)`.
-    pub fxfu: DMatrix<f64>,
+    /// `[Fx Fu]ᵀ`, `(ndx + nu) × ndx`.
+    pub fxfut: DMatrix<f64>,
     /// `V'xx·[Fx Fu]`.
     pub w: DMatrix<f64>,
     /// `[[Qxx, ·], [Qux, Quu]]` (lower triangle valid).
@@ -19,8 +16,10 @@ pub(crate) struct NodeWork {
     pub qv: DVector<f64>,
     /// Regularised `Quu` (Cholesky factor, or the box-QP Hessian).
     pub quu: DMatrix<f64>,
-    /// `[Qux | Qu]` right-hand sides, then `[K | k]`.
-    pub rhs: DMatrix<f64>,
+    /// `Qxu = Quxᵀ`, `ndx × nu`.
+    pub qxu: DMatrix<f64>,
+    /// `[Qux | Qu]ᵀ`, then the transposed gains `[K | k]ᵀ`, `(ndx + 1) × nu`.
+    pub rt: DMatrix<f64>,
     /// Box bounds on the step `δu`.
     pub lb: DVector<f64>,
     pub ub: DVector<f64>,
@@ -32,12 +31,13 @@ impl NodeWork {
     fn new(ndx: usize, nu: usize) -> Self {
         Self {
             nu,
-            fxfu: DMatrix::zeros(ndx, ndx + nu),
+            fxfut: DMatrix::zeros(ndx + nu, ndx),
             w: DMatrix::zeros(ndx, ndx + nu),
             q: DMatrix::zeros(ndx + nu, ndx + nu),
             qv: DVector::zeros(ndx + nu),
             quu: DMatrix::zeros(nu, nu),
-            rhs: DMatrix::zeros(nu, ndx + 1),
+            qxu: DMatrix::zeros(ndx, nu),
+            rt: DMatrix::zeros(ndx + 1, nu),
             lb: DVector::zeros(nu),
             ub: DVector::zeros(nu),
             tmp: DVector::zeros(nu),
@@ -63,8 +63,6 @@ pub(crate) struct Workspace {
     pub dx2: DVector<f64>,
     pub xtmp: DVector<f64>,
     pub boxqp: BoxQp,
-    pub stack: MemBuffer,
-    pub stack_nu: usize,
 }
 
 impl Workspace {
@@ -86,8 +84,6 @@ impl Workspace {
             dx2: DVector::zeros(0),
             xtmp: DVector::zeros(0),
             boxqp: BoxQp::new(0),
-            stack: MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(0, Par::Seq, Default::default())),
-            stack_nu: 0,
         }
     }
 
@@ -138,11 +134,6 @@ impl Workspace {
                 self.nodes[k] = NodeWork::new(ndx, nu);
                 changed = true;
             }
-        }
-        if max_nu > self.stack_nu {
-            self.stack =
-                MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(max_nu, Par::Seq, Default::default()));
-            self.stack_nu = max_nu;
         }
         if max_nu > self.boxqp.capacity() {
             self.boxqp = BoxQp::new(max_nu);
