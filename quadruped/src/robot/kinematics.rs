@@ -6,14 +6,14 @@
 //! where `ⁱX_λ` is the inverse motion action of `λM_i`. For the root, `S = I₆`, so `v_0 = v[0..6]` and
 //! `a_0 = v̇[0..6]` (body-frame quantities).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::configuration::base_placement;
 use super::data::Data;
 use super::error::{check_vec, Result};
 use super::model::{JointType, Model};
 use super::motion::Motion;
-use super::se3::{exp3, Se3};
+use super::se3::Se3;
 
 /// Frame in which a frame velocity, acceleration or Jacobian is expressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,13 +24,31 @@ pub enum ReferenceFrame {
     LocalWorldAligned,
 }
 
+/// Rotation by `θ` about the unit axis `a`: `cosθ·I + sinθ·[a]× + (1 − cosθ)·a aᵀ` (Rodrigues).
+#[inline]
+pub(crate) fn axis_rotation(a: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+    let (s, c) = theta.sin_cos();
+    let t = 1.0 - c;
+    Matrix3::new(
+        c + t * a.x * a.x,
+        t * a.x * a.y - s * a.z,
+        t * a.x * a.z + s * a.y,
+        t * a.x * a.y + s * a.z,
+        c + t * a.y * a.y,
+        t * a.y * a.z - s * a.x,
+        t * a.x * a.z - s * a.y,
+        t * a.y * a.z + s * a.x,
+        c + t * a.z * a.z,
+    )
+}
+
 /// The parent → body transform `λM_i(q_i)` and the joint motion `S_i q̇_i`.
 #[inline]
 pub(crate) fn joint_transform(model: &Model, i: usize, q: &[f64]) -> Se3 {
     let body = &model.bodies[i];
     match body.joint {
         JointType::Revolute { axis } => {
-            let r = exp3(&(axis * q[body.idx_q]));
+            let r = axis_rotation(&axis, q[body.idx_q]);
             Se3::new(body.placement.rotation * r, body.placement.translation)
         }
         JointType::FreeFlyer => body.placement,
@@ -64,36 +82,44 @@ pub(crate) fn forward_pass(
     }
     data.o_m_i[0] = base;
     data.li_m_i[0] = base;
-    if let Some(v) = v {
-        data.v[0] = Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
-        let a0 = match a {
-            Some(a) => Motion::new(Vector3::new(a[0], a[1], a[2]), Vector3::new(a[3], a[4], a[5])),
-            None => Motion::zero(),
-        };
-        data.a[0] = a0 + root_acc;
-    }
     for i in 1..model.bodies.len() {
-        let body = &model.bodies[i];
-        let p = body.parent.unwrap_or(0);
+        let p = model.bodies[i].parent.unwrap_or(0);
         let li = joint_transform(model, i, q);
         data.li_m_i[i] = li;
         data.o_m_i[i] = data.o_m_i[p].compose(&li);
-        if let Some(v) = v {
-            let s = joint_motion(model, i);
-            let sq = s * v[body.idx_v];
-            let vi = li.act_inv_motion(&data.v[p]) + sq;
-            data.v[i] = vi;
-            let mut ai = li.act_inv_motion(&data.a[p]) + vi.cross_motion(&sq);
-            if let Some(a) = a {
-                ai += s * a[body.idx_v];
-            }
-            data.a[i] = ai;
-        }
     }
     for (k, f) in model.frames.iter().enumerate() {
         data.o_m_f[k] = data.o_m_i[f.body].compose(&f.placement);
     }
+    if let Some(v) = v {
+        motion_pass(model, data, v, a, root_acc);
+    }
     Ok(())
+}
+
+/// Velocity/acceleration recursion using the placements already in `data.li_m_i` (sizes checked by
+/// the caller).
+pub(crate) fn motion_pass(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, root_acc: Motion) {
+    data.v[0] = Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
+    let a0 = match a {
+        Some(a) => Motion::new(Vector3::new(a[0], a[1], a[2]), Vector3::new(a[3], a[4], a[5])),
+        None => Motion::zero(),
+    };
+    data.a[0] = a0 + root_acc;
+    for i in 1..model.bodies.len() {
+        let body = &model.bodies[i];
+        let p = body.parent.unwrap_or(0);
+        let li = &data.li_m_i[i];
+        let s = joint_motion(model, i);
+        let sq = s * v[body.idx_v];
+        let vi = li.act_inv_motion(&data.v[p]) + sq;
+        let mut ai = li.act_inv_motion(&data.a[p]) + vi.cross_motion(&sq);
+        if let Some(a) = a {
+            ai += s * a[body.idx_v];
+        }
+        data.v[i] = vi;
+        data.a[i] = ai;
+    }
 }
 
 /// Placements of all bodies (`data.o_m_i`, `data.li_m_i`) and frames (`data.o_m_f`).

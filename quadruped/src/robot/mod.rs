@@ -40,7 +40,7 @@ mod se3;
 pub mod solo12;
 
 pub use centroidal::{center_of_mass, centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into};
-pub use cholesky::{cholesky_in_place, cholesky_solve_in_place};
+pub use cholesky::{cholesky_backward_in_place, cholesky_forward_in_place, cholesky_in_place, cholesky_solve_in_place};
 pub use configuration::{base_placement, integrate, neutral, write_base};
 pub use crba::crba;
 pub use data::Data;
@@ -55,6 +55,7 @@ pub use kinematics::{
 pub use leg_ik::{KneeBend, LegGeometry};
 pub use model::{Body, Frame, JointType, Model, ModelBuilder, RevoluteSpec};
 pub use motion::{Force, Motion};
+pub(crate) use rnea::nonlinear_effects_same_q;
 pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, rnea};
 pub use se3::{exp3, log3, skew, Se3};
 pub use solo12::solo12;

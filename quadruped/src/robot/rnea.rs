@@ -9,8 +9,8 @@
 use nalgebra::DVector;
 
 use super::data::Data;
-use super::error::Result;
-use super::kinematics::{forward_pass, joint_motion};
+use super::error::{check_vec, Result};
+use super::kinematics::{forward_pass, joint_motion, motion_pass};
 use super::model::{JointType, Model};
 use super::motion::Motion;
 
@@ -20,10 +20,19 @@ fn gravity_offset(model: &Model, data: &Data) -> Motion {
 }
 
 fn rnea_impl(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: Option<&[f64]>, gravity: bool) -> Result<()> {
-    // First pass computes the base placement so the gravity offset can be expressed in base axes.
-    super::configuration::base_placement(model, q).map(|m| data.o_m_i[0] = m)?;
+    forward_pass(model, data, q, None, None, Motion::zero())?;
+    check_vec("v", v, model.nv)?;
+    if let Some(a) = a {
+        check_vec("a", a, model.nv)?;
+    }
     let g = if gravity { gravity_offset(model, data) } else { Motion::zero() };
-    forward_pass(model, data, q, Some(v), a, g)?;
+    motion_pass(model, data, v, a, g);
+    backward_pass(model, data);
+    Ok(())
+}
+
+/// RNEA backward pass from the body twists/accelerations in `data`, into `data.tau`.
+fn backward_pass(model: &Model, data: &mut Data) {
     for i in 0..model.bodies.len() {
         let inertia = &model.bodies[i].inertia;
         let h = inertia.mul_motion(&data.v[i]);
@@ -47,7 +56,15 @@ fn rnea_impl(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: Option<&[f
             }
         }
     }
-    Ok(())
+}
+
+/// Nonlinear effects `h(q, v)` into `data.nle`, reusing the placements of the last forward-kinematics
+/// call (which must have been made at the same `q`; `v` must have length nv and be finite).
+pub(crate) fn nonlinear_effects_same_q(model: &Model, data: &mut Data, v: &[f64]) {
+    let g = gravity_offset(model, data);
+    motion_pass(model, data, v, None, g);
+    backward_pass(model, data);
+    data.nle.copy_from(&data.tau);
 }
 
 /// Inverse dynamics `τ = RNEA(q, v, v̇) = M v̇ + C v + g`; written into `data.tau` and returned.

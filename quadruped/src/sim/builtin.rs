@@ -3,9 +3,12 @@
 //! # Time stepping (Moreau–Jean midpoint scheme, velocity level)
 //! Each substep of length `h` (control period / substeps, torques held):
 //! 1. `q_m = q_k ⊕ (h/2)·v_k` (SE(3) exponential for the base);
-//! 2. at `q_m`: `M` by CRBA, `h(q_m, v_k)` by RNEA, foot gaps `φ_c` and contact-point Jacobians `J_c`;
-//! 3. implicit joint damping `B = diag(0₆, b)`: `M̃ = M + h·B`,
-//!    free velocity `v_free = v_k + h·M̃⁻¹(τ + τ_ext − h − B v_k)`;
+//! 2. at `q_m`: `M` by CRBA, foot gaps `φ_c` and contact-point Jacobians `J_c`;
+//! 3. implicit joint damping `B = diag(0₆, b)`: `M̃ = M + h·B`; predicted midpoint velocity
+//!    `v_m = v_k + (h/2)·M̃⁻¹(τ + τ_ext − h(q_m, v_k) − B v_k) + ½M̃⁻¹Jᵀλ_prev` (previous impulses as
+//!    the contact estimate), then the free velocity
+//!    `v_free = v_k + h·M̃⁻¹(τ + τ_ext − h(q_m, v_m) − B v_k)` (`h` = nonlinear effects by RNEA; evaluating
+//!    them at the midpoint velocity makes the flight phase second-order accurate);
 //! 4. contact impulses `λ` from [`super::contact::solve_pgs`] with `G = J M̃⁻¹ Jᵀ`, `w = J v_free` and
 //!    allowed normal velocity `b_n = −2φ/h` for `φ ≥ 0` (the gap may close exactly by the end of the
 //!    step, so there is no first-order penetration) and `b_n = −2κφ/h` for `φ < 0` (recovery);
@@ -16,7 +19,7 @@
 //! inelastic (restitution 0) and friction dissipative, so contacts remove energy; sticking contacts
 //! have exactly zero post-step contact velocity (up to the PGS tolerance), so a standing robot does not
 //! creep. The scheme needs no stiffness/damping constants (unlike a spring–damper contact), which is
-//! why one 0.5 ms substep pair per 1 ms suffices and 1 s of standing runs in a few ms.
+//! why a single 1 ms step per control period (the default) is stable and 1 s of standing runs in ~15 ms.
 //!
 //! The contact point of a foot is the lowest material point of its sphere, `p_c = p_foot − r·ẑ`, so a
 //! sticking foot rolls without slipping. Only the feet collide with the ground.
@@ -29,9 +32,10 @@ use super::config::SimConfig;
 use super::contact::solve_pgs;
 use super::error::SimError;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
+use crate::robot::nonlinear_effects_same_q;
 use crate::robot::{
-    base_placement, cholesky_in_place, cholesky_solve_in_place, crba, frame_jacobian_into, integrate,
-    nonlinear_effects, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
+    base_placement, cholesky_backward_in_place, cholesky_forward_in_place, cholesky_in_place, cholesky_solve_in_place,
+    crba, frame_jacobian_into, integrate, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
 };
 
 const MAX_WRENCHES: usize = 8;
@@ -46,6 +50,7 @@ pub struct BuiltinSimulator {
     q: Vec<f64>,
     v: Vec<f64>,
     q_mid: Vec<f64>,
+    v_mid: Vec<f64>,
     q_save: Vec<f64>,
     v_save: Vec<f64>,
     tau_applied: Vec<f64>,
@@ -55,10 +60,11 @@ pub struct BuiltinSimulator {
     jpoint: DMatrix<f64>,
     /// Rows `3c..3c+3`: contact-point Jacobian of the c-th active contact.
     jc: DMatrix<f64>,
-    /// Columns `3c..3c+3`: `M̃⁻¹ J_cᵀ`.
+    /// Columns `3c..3c+3`: `Z = L⁻¹ J_cᵀ` with `M̃ = L Lᵀ` (so `G = ZᵀZ`).
     y: DMatrix<f64>,
     g: DMatrix<f64>,
     col: Vec<f64>,
+    tmp: Vec<f64>,
     w: Vec<f64>,
     u: Vec<f64>,
     lambda: Vec<f64>,
@@ -93,6 +99,7 @@ impl BuiltinSimulator {
                 force: Vector3::zeros(),
                 active: false,
                 gap: f64::INFINITY,
+                contact_velocity: Vector3::zeros(),
             })
             .collect();
         let mut sim = Self {
@@ -102,6 +109,7 @@ impl BuiltinSimulator {
             q_save: q.clone(),
             q,
             v: vec![0.0; nv],
+            v_mid: vec![0.0; nv],
             v_save: vec![0.0; nv],
             tau_applied: vec![0.0; nj],
             gen_force: vec![0.0; nv],
@@ -112,6 +120,7 @@ impl BuiltinSimulator {
             y: DMatrix::zeros(nv, 3 * nc),
             g: DMatrix::zeros(3 * nc, 3 * nc),
             col: vec![0.0; nv],
+            tmp: vec![0.0; nv],
             w: vec![0.0; 3 * nc],
             u: vec![0.0; 3 * nc],
             lambda: vec![0.0; 3 * nc],
@@ -170,12 +179,36 @@ impl BuiltinSimulator {
         }
     }
 
+    /// `col ← M̃⁻¹(τ + τ_ext − h − B v_k)` with the factor in `m_tilde` and `h` in `data.nle`.
+    fn free_acceleration(&mut self, b: f64) {
+        for k in 0..self.model.nv {
+            let (tau, damp) = if k >= 6 { (self.tau_applied[k - 6], b * self.v[k]) } else { (0.0, 0.0) };
+            self.col[k] = tau + self.gen_force[k] - self.data.nle[k] - damp;
+        }
+        cholesky_solve_in_place(&self.m_tilde, &mut self.col);
+    }
+
+    /// `tmp ← M̃⁻¹Jᵀλ = L⁻ᵀ(Z λ)` for the first `n` impulse components, with `Z = L⁻¹Jᵀ` in `y`.
+    fn impulse_velocity(&mut self, n: usize) {
+        let nv = self.model.nv;
+        self.tmp.iter_mut().for_each(|x| *x = 0.0);
+        let z = self.y.as_slice();
+        for j in 0..n {
+            let l = self.lambda[j];
+            if l != 0.0 {
+                for (t, zk) in self.tmp.iter_mut().zip(&z[j * nv..(j + 1) * nv]) {
+                    *t += zk * l;
+                }
+            }
+        }
+        cholesky_backward_in_place(&self.m_tilde, &mut self.tmp);
+    }
+
     fn substep(&mut self, h: f64) -> Result<(), SimError> {
         let nv = self.model.nv;
         let r = self.config.contact.foot_radius;
         integrate(&self.model, &self.q, &self.v, 0.5 * h, &mut self.q_mid)?;
         crba(&self.model, &mut self.data, &self.q_mid)?;
-        nonlinear_effects(&self.model, &mut self.data, &self.q_mid, &self.v)?;
         self.external_wrench(self.time + 0.5 * h);
         // M̃ = M + h B and its Cholesky factor.
         self.m_tilde.copy_from(&self.data.mass_matrix);
@@ -184,16 +217,6 @@ impl BuiltinSimulator {
             self.m_tilde[(k, k)] += h * b;
         }
         cholesky_in_place(&mut self.m_tilde)?;
-        // Free velocity.
-        for k in 0..nv {
-            let damp = if k >= 6 { b * self.v[k] } else { 0.0 };
-            let tau = if k >= 6 { self.tau_applied[k - 6] } else { 0.0 };
-            self.col[k] = tau + self.gen_force[k] - self.data.nle[k] - damp;
-        }
-        cholesky_solve_in_place(&self.m_tilde, &mut self.col);
-        for k in 0..nv {
-            self.v[k] += h * self.col[k];
-        }
         // Contacts.
         self.active.clear();
         let margin = self.config.contact.activation_margin;
@@ -203,6 +226,7 @@ impl BuiltinSimulator {
             let gap = p.z - r;
             self.contacts[c].gap = gap;
             self.contacts[c].active = false;
+            self.contacts[c].contact_velocity = Vector3::zeros();
             if gap >= margin {
                 self.warm[c] = [0.0; 3];
                 continue;
@@ -226,22 +250,42 @@ impl BuiltinSimulator {
                 for k in 0..nv {
                     self.col[k] = self.jc[(j, k)];
                 }
-                cholesky_solve_in_place(&self.m_tilde, &mut self.col);
-                for k in 0..nv {
-                    self.y[(k, j)] = self.col[k];
-                }
+                cholesky_forward_in_place(&self.m_tilde, &mut self.col);
+                self.y.column_mut(j).copy_from_slice(&self.col);
             }
+        }
+        // Predictor: midpoint velocity v_m = v_k + (h/2)·M̃⁻¹(τ − h(q_m, v_k) − B v_k) + ½·M̃⁻¹Jᵀλ_prev
+        // (the previous substep's impulses as the contact estimate).
+        nonlinear_effects_same_q(&self.model, &mut self.data, &self.v);
+        self.free_acceleration(b);
+        for k in 0..nv {
+            self.v_mid[k] = self.v[k] + 0.5 * h * self.col[k];
+        }
+        if na > 0 {
+            self.impulse_velocity(3 * na);
+            for k in 0..nv {
+                self.v_mid[k] += 0.5 * self.tmp[k];
+            }
+        }
+        // Corrector: free velocity with the velocity-dependent terms at (q_m, v_m) (midpoint rule).
+        nonlinear_effects_same_q(&self.model, &mut self.data, &self.v_mid);
+        self.free_acceleration(b);
+        for k in 0..nv {
+            self.v[k] += h * self.col[k];
+        }
+        if na > 0 {
+            let n = 3 * na;
+            let z = self.y.as_slice();
             for i in 0..n {
                 let mut s = 0.0;
                 for k in 0..nv {
                     s += self.jc[(i, k)] * self.v[k];
                 }
                 self.w[i] = s;
+                let zi = &z[i * nv..(i + 1) * nv];
                 for j in i..n {
-                    let mut s = 0.0;
-                    for k in 0..nv {
-                        s += self.jc[(i, k)] * self.y[(k, j)];
-                    }
+                    let zj = &z[j * nv..(j + 1) * nv];
+                    let s: f64 = zi.iter().zip(zj).map(|(a, b)| a * b).sum();
                     self.g[(i, j)] = s;
                     self.g[(j, i)] = s;
                 }
@@ -258,19 +302,16 @@ impl BuiltinSimulator {
                 self.config.contact.tolerance,
             );
             self.last_pgs_iterations = rep.iterations;
-            for j in 0..n {
-                let l = self.lambda[j];
-                if l != 0.0 {
-                    for k in 0..nv {
-                        self.v[k] += self.y[(k, j)] * l;
-                    }
-                }
+            self.impulse_velocity(n);
+            for k in 0..nv {
+                self.v[k] += self.tmp[k];
             }
             for (a, &c) in self.active.iter().enumerate() {
                 let l = [self.lambda[3 * a], self.lambda[3 * a + 1], self.lambda[3 * a + 2]];
                 self.warm[c] = l;
                 self.impulse_sum[c] += Vector3::new(l[0], l[1], l[2]);
                 self.contacts[c].active = l[2] > 0.0;
+                self.contacts[c].contact_velocity = Vector3::new(self.u[3 * a], self.u[3 * a + 1], self.u[3 * a + 2]);
             }
         }
         integrate(&self.model, &self.q_mid, &self.v, 0.5 * h, &mut self.q)?;
@@ -332,6 +373,7 @@ impl Simulator for BuiltinSimulator {
             self.contacts[c].gap = p.z - self.config.contact.foot_radius;
             self.contacts[c].force = Vector3::zeros();
             self.contacts[c].active = false;
+            self.contacts[c].contact_velocity = Vector3::zeros();
         }
         self.check_fall()
     }

@@ -11,7 +11,7 @@ pub struct ContactParams {
     /// the Solo-12 feet and of its default plane.
     pub friction: f64,
     /// A foot enters the contact problem when its gap at the step midpoint is below this (m).
-    /// 5 mm covers approach speeds up to 10 m/s at the default 0.5 ms half step; the complementarity
+    /// 5 mm covers approach speeds up to 10 m/s at the default 0.5 ms half step (1 ms step); the complementarity
     /// condition decides whether it actually pushes.
     pub activation_margin: f64,
     /// Fraction `κ ∈ [0, 1]` of an existing penetration removed per substep (Baumgarte-like; second-order
@@ -19,7 +19,8 @@ pub struct ContactParams {
     pub penetration_recovery: f64,
     /// Maximum projected Gauss–Seidel sweeps per substep. Default 100.
     pub max_iterations: usize,
-    /// PGS stops when no impulse component changes by more than this (N·s). Default 1e-12.
+    /// PGS stops when no impulse component changes by more than this (N·s). Default 1e-10 (standing
+    /// impulses are ~6e-3 N·s per foot and step; the residual slip is then < 1e-7 m over 10 s).
     pub tolerance: f64,
 }
 
@@ -31,7 +32,7 @@ impl Default for ContactParams {
             activation_margin: 0.005,
             penetration_recovery: 0.2,
             max_iterations: 100,
-            tolerance: 1e-12,
+            tolerance: 1e-10,
         }
     }
 }
@@ -56,7 +57,9 @@ impl Default for FallCriteria {
 pub struct SimConfig {
     /// Control period (s): one [`super::Simulator::step`] advances this much. Default 1 ms.
     pub control_period: f64,
-    /// Internal substeps per control period (torques are held). Default 2 (0.5 ms).
+    /// Internal substeps per control period (torques are held). Default 1: a 1 ms step, as the
+    /// reference PyBullet simulations (the velocity-level contact scheme is stable at that step); use 2
+    /// or more for more accurate flight phases (errors are O(h²)).
     pub substeps: usize,
     /// Symmetric joint torque clip (N·m), at most the model's effort limits. Default 2.5 (the study's
     /// value; Solo-12's actuators allow 2.7).
@@ -73,7 +76,7 @@ impl Default for SimConfig {
     fn default() -> Self {
         Self {
             control_period: 1e-3,
-            substeps: 2,
+            substeps: 1,
             torque_limit: 2.5,
             joint_damping: 0.0,
             contact: ContactParams::default(),

@@ -60,6 +60,9 @@ pub struct ContactState {
     pub active: bool,
     /// Signed gap between the sphere and the ground (m), negative when penetrating.
     pub gap: f64,
+    /// Velocity of the material contact point (lowest point of the sphere) after the last substep, world
+    /// axes (m/s); its `x, y` part is the slip velocity. Zero when the foot was not in the contact problem.
+    pub contact_velocity: Vector3<f64>,
 }
 
 /// A physics backend stepping a torque-controlled floating-base robot.
