@@ -18,7 +18,7 @@ pub struct IterationInfo {
     pub preg: f64,
     /// Accepted step length (the last tried one when none was accepted).
     pub step: f64,
-    /// ∞-norm of the gaps after the iteration.
+    /// ∞-norm of the gaps of the iterate the direction was computed at (Crocoddyl's column).
     pub ffeas: f64,
     /// Expected improvement of the tried step.
     pub dv_exp: f64,

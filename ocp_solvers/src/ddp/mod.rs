@@ -302,7 +302,6 @@ impl DdpSolver {
             if need_diff && self.is_feasible {
                 self.ffeas = 0.0;
             }
-            info.ffeas = self.ffeas;
             self.notify(info);
         }
         self.iter = max_iter;

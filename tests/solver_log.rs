@@ -1,0 +1,35 @@
+//! Regression test on convergence behaviour: the FDDP log of a fixed problem (the unicycle from
+//! a fixed infeasible start) must match the committed `tests/logs/unicycle_fddp.log` line by line.
+//! After an intended change, regenerate it with `OCP_BLESS=1 cargo test --test solver_log` and
+//! review the diff.
+
+use ocp::core::{ActionModel, DVector, ShootingProblem};
+use ocp::models::Unicycle;
+use ocp::solvers::{DdpSolver, SolverLog, Solver};
+use std::sync::Arc;
+
+fn run_log() -> String {
+    let model: Arc<dyn ActionModel> = Arc::new(Unicycle::new());
+    let x0 = DVector::from_vec(vec![-1.0, -1.0, 1.0]);
+    let pb = ShootingProblem::new(x0, vec![model.clone(); 50], model).unwrap();
+    let xs: Vec<DVector<f64>> = (0..=50).map(|k| DVector::from_vec(vec![0.02 * k as f64, 0.5, 0.0])).collect();
+    let us: Vec<DVector<f64>> = (0..50).map(|_| DVector::from_vec(vec![0.1, -0.1])).collect();
+    let mut s = DdpSolver::fddp(pb);
+    s.add_callback(Box::new(SolverLog::default()));
+    let status = s.solve(&xs, &us, 100, false, None).unwrap();
+    let cbs = s.take_callbacks();
+    let log = cbs[0].as_any().downcast_ref::<SolverLog>().unwrap();
+    format!("{}status: {status:?} after {} iterations\n", log.to_table(), s.iterations())
+}
+
+#[test]
+fn fddp_log_matches_the_committed_one() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/logs/unicycle_fddp.log");
+    let log = run_log();
+    if std::env::var_os("OCP_BLESS").is_some() {
+        std::fs::write(&path, &log).unwrap();
+        return;
+    }
+    let expected = std::fs::read_to_string(&path).expect("tests/logs/unicycle_fddp.log is committed");
+    assert_eq!(log, expected, "the solver log drifted; if intended, rerun with OCP_BLESS=1 and commit the diff");
+}
