@@ -5,7 +5,7 @@
 
 use ocp::core::{ActionModel, DVector, ShootingProblem};
 use ocp::models::Unicycle;
-use ocp::solvers::{DdpSolver, SolverLog, Solver};
+use ocp::solvers::{DdpSolver, Solver, SolverLog};
 use std::sync::Arc;
 
 fn run_log() -> String {
