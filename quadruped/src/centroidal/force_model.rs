@@ -1,0 +1,350 @@
+//! The force node shared by the four OCPs: centroidal dynamics and the stage cost, optionally with
+//! the footholds and the integration time as static parameters.
+
+use super::cone::FrictionCone;
+use super::dynamics::{CentroidalDynamics, Integration, LeverArm, StepJacobians};
+use super::params::CentroidalParams;
+use super::shoulder::{ShoulderForm, ShoulderPenalty};
+use nalgebra::Vector3;
+use ocp_core::{ParametricActionModel, ParametricData, StateManifold, VectorState};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Weights of the force-node cost (the original code's convention: residual weights `w`, cost
+/// `½‖w ⊙ r‖²`, i.e. quadratic coefficient `½w²`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ForceWeights {
+    /// State tracking `½‖w_s ⊙ (x − x*)‖²`.
+    pub state: [f64; 12],
+    /// Force regularisation `½‖w_f (u − u_ref)‖²`.
+    pub force: f64,
+    /// Friction-cone penalty weight `k`.
+    pub friction: f64,
+    /// Shoulder penalty weight (0 disables it).
+    pub shoulder: f64,
+    /// Shoulder distance limit `d_lim` (m).
+    pub d_lim: f64,
+    /// Paper (squared) or original-code (linear) hinge.
+    pub shoulder_form: ShoulderForm,
+    /// Heuristic foothold cost `½‖w_h ⊙ (c − c_heur)‖²` per stance foot (x, y), footstep OCPs.
+    pub heuristic: [f64; 2],
+    /// `u_ref,z = m·g/n_c` on stance feet (the paper's relative forces); otherwise `u_ref = 0`.
+    pub relative_forces: bool,
+}
+
+impl Default for ForceWeights {
+    /// The linear/non-linear OCP weights of the original wrapper (facts §1.1): `w_s = √P` of the
+    /// OSQP MPC, `w_f = 0.01`, `k = 1`, shoulder `2` with `d_lim = 0.225`.
+    fn default() -> Self {
+        let s05 = 0.5f64.sqrt();
+        Self {
+            state: [
+                s05,
+                s05,
+                2f64.sqrt(),
+                0.11f64.sqrt(),
+                0.11f64.sqrt(),
+                0.11f64.sqrt(),
+                (2.0 * s05).sqrt(),
+                (2.0 * s05).sqrt(),
+                (2.0 * 2f64.sqrt()).sqrt(),
+                (0.05 * 0.11f64.sqrt()).sqrt(),
+                (0.05 * 0.11f64.sqrt()).sqrt(),
+                (0.05 * 0.11f64.sqrt()).sqrt(),
+            ],
+            force: 0.01,
+            friction: 1.0,
+            shoulder: 2.0,
+            d_lim: 0.225,
+            shoulder_form: ShoulderForm::Squared,
+            heuristic: [0.3, 0.4],
+            relative_forces: true,
+        }
+    }
+}
+
+/// Which static parameters the node carries, in this order: the 8 foothold coordinates
+/// `(c_x, c_y)` of FL, FR, HL, HR, then the integration time `Δt`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct ParamLayout {
+    /// Footholds are parameters (footstep and Δt OCPs).
+    pub feet: bool,
+    /// The integration time is a parameter (Δt OCP).
+    pub dt: bool,
+}
+
+impl ParamLayout {
+    /// Number of parameters.
+    pub fn np(&self) -> usize {
+        8 * self.feet as usize + self.dt as usize
+    }
+    /// Index of `Δt` among the parameters.
+    pub fn dt_index(&self) -> Option<usize> {
+        self.dt.then_some(8 * self.feet as usize)
+    }
+}
+
+/// What varies from node to node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceNodeSpec {
+    /// Stance flags.
+    pub contacts: [bool; 4],
+    /// Reference state `x*`.
+    pub x_ref: [f64; 12],
+    /// Contact points when they are not parameters (and the starting guess otherwise).
+    pub feet: [[f64; 2]; 4],
+    /// Heuristic footholds (footstep OCPs).
+    pub heuristic: [[f64; 2]; 4],
+    /// Integration time when it is not a parameter.
+    pub dt: f64,
+    /// Terminal node: no force regularisation and no cone penalty.
+    pub terminal: bool,
+}
+
+/// Force node: [`CentroidalDynamics`] and the cost
+///
+/// `ℓ = s·½‖w_s(x − x*)‖² + s·½‖w_f(u − u_ref)‖² + Σ_stance cone(f_i) + Σ_stance shoulder_i(x, c_i)
+///      + Σ_stance ½‖w_h(c_i − c_i,heur)‖²`
+///
+/// with `s = Δt` when Δt is a parameter (paper eq. 16) and `s = 1` otherwise. As a
+/// [`ParametricActionModel`] it carries the parameters of its [`ParamLayout`]; wrap it in a
+/// [`ocp_core::HoldNode`] to get an action model on `ℝ¹² × ℝ^np`.
+pub struct ForceModel {
+    state: Arc<dyn StateManifold>,
+    dynamics: CentroidalDynamics,
+    weights: ForceWeights,
+    layout: ParamLayout,
+    spec: ForceNodeSpec,
+    cone: FrictionCone,
+    shoulder: ShoulderPenalty,
+    shoulders: [[f64; 2]; 4],
+    u_ref: [f64; 12],
+}
+
+impl ForceModel {
+    /// A force node (parameters are validated by [`CentroidalParams::validate`]).
+    pub fn new(
+        params: &CentroidalParams,
+        weights: &ForceWeights,
+        layout: ParamLayout,
+        lever: LeverArm,
+        scheme: Integration,
+        spec: ForceNodeSpec,
+    ) -> Self {
+        let c_ref = Vector3::new(spec.x_ref[0], spec.x_ref[1], spec.x_ref[2]);
+        let dynamics = CentroidalDynamics::new(params, spec.x_ref[5], spec.contacts, lever, c_ref, scheme);
+        let nc = spec.contacts.iter().filter(|c| **c).count();
+        let mut u_ref = [0.0; 12];
+        if weights.relative_forces && nc > 0 {
+            for i in 0..4 {
+                if spec.contacts[i] {
+                    u_ref[3 * i + 2] = params.mass * params.gravity / nc as f64;
+                }
+            }
+        }
+        Self {
+            state: Arc::new(VectorState::new(12)),
+            dynamics,
+            cone: FrictionCone {
+                mu: params.mu,
+                min_fz: params.min_fz,
+                max_fz: params.max_fz,
+                weight: weights.friction,
+            },
+            shoulder: ShoulderPenalty { weight: weights.shoulder, d_lim: weights.d_lim, form: weights.shoulder_form },
+            shoulders: params.shoulders,
+            weights: weights.clone(),
+            layout,
+            spec,
+            u_ref,
+        }
+    }
+    /// The node's description.
+    pub fn spec(&self) -> &ForceNodeSpec {
+        &self.spec
+    }
+    /// The reference forces `u_ref`.
+    pub fn u_ref(&self) -> &[f64; 12] {
+        &self.u_ref
+    }
+    /// The friction cone of this node.
+    pub fn cone(&self) -> &FrictionCone {
+        &self.cone
+    }
+
+    fn feet(&self, p: &[f64]) -> [[f64; 2]; 4] {
+        if self.layout.feet {
+            [[p[0], p[1]], [p[2], p[3]], [p[4], p[5]], [p[6], p[7]]]
+        } else {
+            self.spec.feet
+        }
+    }
+    fn dt(&self, p: &[f64]) -> f64 {
+        self.layout.dt_index().map(|i| p[i]).unwrap_or(self.spec.dt)
+    }
+
+    /// Cost, and with `d` given, all cost derivatives (accumulated into zeroed blocks).
+    fn cost(&self, x: &[f64], p: &[f64], u: &[f64], mut d: Option<&mut ParametricData>) -> f64 {
+        let feet = self.feet(p);
+        let dt = self.dt(p);
+        let dti = self.layout.dt_index();
+        let scale = if self.layout.dt { dt } else { 1.0 };
+        let w = &self.weights;
+        let mut total = 0.0;
+        // state tracking (× Δt)
+        let mut ls = 0.0;
+        for j in 0..12 {
+            let (w2, e) = (w.state[j] * w.state[j], x[j] - self.spec.x_ref[j]);
+            ls += 0.5 * w2 * e * e;
+            if let Some(d) = d.as_deref_mut() {
+                d.lx[j] += scale * w2 * e;
+                d.lxx[(j, j)] += scale * w2;
+                if let Some(i) = dti {
+                    d.lxp[(j, i)] += w2 * e;
+                }
+            }
+        }
+        total += scale * ls;
+        if let (Some(d), Some(i)) = (d.as_deref_mut(), dti) {
+            d.lp[i] += ls;
+        }
+        if !self.spec.terminal {
+            // force regularisation (× Δt)
+            let w2 = w.force * w.force;
+            let mut lf = 0.0;
+            for j in 0..12 {
+                let e = u[j] - self.u_ref[j];
+                lf += 0.5 * w2 * e * e;
+                if let Some(d) = d.as_deref_mut() {
+                    d.lu[j] += scale * w2 * e;
+                    d.luu[(j, j)] += scale * w2;
+                    if let Some(i) = dti {
+                        d.lpu[(i, j)] += w2 * e;
+                    }
+                }
+            }
+            total += scale * lf;
+            if let (Some(d), Some(i)) = (d.as_deref_mut(), dti) {
+                d.lp[i] += lf;
+            }
+            // friction cone on stance feet
+            if self.cone.weight > 0.0 {
+                for i in 0..4 {
+                    if !self.spec.contacts[i] {
+                        continue;
+                    }
+                    let f = Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+                    let (v, g, h) = self.cone.eval(&f);
+                    total += v;
+                    if let Some(d) = d.as_deref_mut() {
+                        for a in 0..3 {
+                            d.lu[3 * i + a] += g[a];
+                            for b in 0..3 {
+                                d.luu[(3 * i + a, 3 * i + b)] += h[(a, b)];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // shoulder-to-contact penalty on stance feet
+        if self.shoulder.weight > 0.0 {
+            let pos = Vector3::new(x[0], x[1], x[2]);
+            let rpy = Vector3::new(x[3], x[4], x[5]);
+            for i in 0..4 {
+                if !self.spec.contacts[i] {
+                    continue;
+                }
+                let (v, g, h) = self.shoulder.eval(&pos, &rpy, self.shoulders[i], feet[i]);
+                total += v;
+                let Some(d) = d.as_deref_mut() else { continue };
+                for a in 0..6 {
+                    d.lx[a] += g[a];
+                    for b in 0..6 {
+                        d.lxx[(a, b)] += h[(a, b)];
+                    }
+                }
+                if self.layout.feet {
+                    for a in 0..2 {
+                        d.lp[2 * i + a] += g[6 + a];
+                        for b in 0..2 {
+                            d.lpp[(2 * i + a, 2 * i + b)] += h[(6 + a, 6 + b)];
+                        }
+                        for b in 0..6 {
+                            d.lxp[(b, 2 * i + a)] += h[(b, 6 + a)];
+                        }
+                    }
+                }
+            }
+        }
+        // heuristic footholds on stance feet
+        if self.layout.feet {
+            for i in 0..4 {
+                if !self.spec.contacts[i] {
+                    continue;
+                }
+                for a in 0..2 {
+                    let (w2, e) = (w.heuristic[a] * w.heuristic[a], p[2 * i + a] - self.spec.heuristic[i][a]);
+                    total += 0.5 * w2 * e * e;
+                    if let Some(d) = d.as_deref_mut() {
+                        d.lp[2 * i + a] += w2 * e;
+                        d.lpp[(2 * i + a, 2 * i + a)] += w2;
+                    }
+                }
+            }
+        }
+        total
+    }
+}
+
+impl ParametricActionModel for ForceModel {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        &self.state
+    }
+    fn np(&self) -> usize {
+        self.layout.np()
+    }
+    fn nu(&self) -> usize {
+        12
+    }
+    fn name(&self) -> &str {
+        "centroidal force node"
+    }
+    fn create_data(&self) -> ParametricData {
+        ParametricData::new(12, 12, self.layout.np(), 12)
+    }
+    fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        let feet = self.feet(p);
+        self.dynamics.step(x, &feet, self.dt(p), u, d.xnext.as_mut_slice());
+        d.cost = self.cost(x, p, u, None);
+    }
+    fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        let feet = self.feet(p);
+        let np = self.layout.np();
+        let ParametricData { fx, fu, fp, .. } = d;
+        self.dynamics.jacobians(
+            x,
+            &feet,
+            self.dt(p),
+            u,
+            StepJacobians {
+                fx,
+                fu,
+                fp: (np > 0).then_some(fp),
+                feet_col: self.layout.feet.then_some(0),
+                dt_col: self.layout.dt_index(),
+            },
+        );
+        d.lx.fill(0.0);
+        d.lp.fill(0.0);
+        d.lu.fill(0.0);
+        d.lxx.fill(0.0);
+        d.lxp.fill(0.0);
+        d.lxu.fill(0.0);
+        d.lpp.fill(0.0);
+        d.lpu.fill(0.0);
+        d.luu.fill(0.0);
+        d.cost = self.cost(x, p, u, Some(d));
+    }
+}
