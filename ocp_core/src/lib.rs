@@ -15,6 +15,8 @@
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
 //! solvers view them as faer matrices without copying.
 
+#![deny(missing_docs)]
+
 pub mod action;
 pub mod check;
 #[doc(hidden)]

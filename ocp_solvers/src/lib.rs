@@ -11,6 +11,8 @@
 //! | [`Callback`], [`VerboseCallback`], [`SolverLog`] | per-iteration reporting |
 //! | [`SolverOptions`] | thresholds and schedules |
 
+#![deny(missing_docs)]
+
 mod box_qp;
 mod callback;
 mod ddp;
