@@ -25,9 +25,9 @@ use std::sync::Arc;
 /// gradient `Lx, Lu` in the data, using
 /// `ℓ = ½ (xᵀLx + uᵀLu + qᵀx + rᵀu)`; `calc_diff`, which the [`ActionModel`] contract calls at
 /// the point of the last `calc`, then has nothing left to compute. The matrix–vector products are
-/// column axpys on the stacked `[A B]` and `[[Q N]; [Nᵀ R]]` straight into the data buffers (no
-/// allocation; about 1.5× faster than nalgebra's `gemv` at `nx = nu = 12`, see
-/// `benches/lqr_calc.rs`); products with `N` are skipped when `N = 0`.
+/// register-blocked column sweeps on the stacked `[A B]` and `[[Q N]; [Nᵀ R]]` straight into the
+/// data buffers (no allocation; compiled with AVX2 + FMA when the CPU has them, chosen at run
+/// time); products with `N` are skipped when `N = 0`.
 #[derive(Debug, Clone)]
 pub struct LqrModel {
     state: Arc<dyn StateManifold>,
@@ -47,23 +47,78 @@ pub struct LqrModel {
     bounds: Option<ControlBounds>,
 }
 
-/// `y += M[r0 .. r0 + y.len(), c0 .. c0 + x.len()] · x` for a column-major `m` with `ld` rows:
-/// one axpy per column on contiguous slices (measured faster than nalgebra's `gemv` at 12×12,
-/// see `benches/lqr_calc.rs`).
-#[inline]
-fn axpy_columns(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
-    let rows = y.len();
-    for (j, &xj) in x.iter().enumerate() {
-        let start = (c0 + j) * ld + r0;
-        for (yi, mij) in y.iter_mut().zip(&m[start..start + rows]) {
-            *yi += mij * xj;
-        }
+/// `a·b + c`: fused when the caller is compiled with FMA (`FMA = true`), separate otherwise.
+#[inline(always)]
+fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
     }
 }
 
+/// `y += M[r0 + i0 .. r0 + i0 + R, c0 .. c0 + x.len()] · x` for `R` rows at once, with two
+/// accumulator chains (even and odd columns) of `R` lanes kept in registers.
+#[inline(always)]
+fn axpy_rows<const FMA: bool, const R: usize>(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
+    let (mut e, mut o) = ([0.0; R], [0.0; R]);
+    let n = x.len();
+    let cols = &m[c0 * ld..(c0 + n) * ld];
+    // the column slices below are loop-invariant offsets into fixed-size chunks (checks hoisted)
+    for (cp, p) in cols.chunks_exact(2 * ld).zip(x.chunks_exact(2)) {
+        let (ce, co) = (&cp[r0..r0 + R], &cp[ld + r0..ld + r0 + R]);
+        for t in 0..R {
+            e[t] = madd::<FMA>(ce[t], p[0], e[t]);
+            o[t] = madd::<FMA>(co[t], p[1], o[t]);
+        }
+    }
+    if n % 2 == 1 {
+        let ce = &cols[(n - 1) * ld + r0..(n - 1) * ld + r0 + R];
+        for t in 0..R {
+            e[t] = madd::<FMA>(ce[t], x[n - 1], e[t]);
+        }
+    }
+    for (t, yt) in y[..R].iter_mut().enumerate() {
+        *yt += e[t] + o[t];
+    }
+}
+
+/// `y += M[r0 .. r0 + y.len(), c0 .. c0 + x.len()] · x` for a column-major `m` with `ld` rows:
+/// blocks of 8 and 4 rows accumulated in registers over all columns (one pass over `M`, `y`
+/// read and written once), scalar rows last.
+#[inline(always)]
+fn axpy_columns<const FMA: bool>(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
+    let rows = y.len();
+    let mut i = 0;
+    while i + 8 <= rows {
+        axpy_rows::<FMA, 8>(m, ld, r0 + i, c0, x, &mut y[i..]);
+        i += 8;
+    }
+    if i + 4 <= rows {
+        axpy_rows::<FMA, 4>(m, ld, r0 + i, c0, x, &mut y[i..]);
+        i += 4;
+    }
+    for (k, yk) in y.iter_mut().enumerate().skip(i) {
+        *yk += x.iter().enumerate().fold(0.0, |s, (j, &xj)| madd::<FMA>(m[(c0 + j) * ld + r0 + k], xj, s));
+    }
+}
+
+#[inline(always)]
+fn dot<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |s, (x, y)| madd::<FMA>(*x, *y, s))
+}
+
+/// True when the CPU has AVX2 and FMA (the feature test is cached by `std`).
 #[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+fn fma_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 const LOCATION: Location = Location::Item("the LQR model");
@@ -195,23 +250,58 @@ impl LqrModel {
 
     /// `Lx = Q x + N u + q` and `Lu = R u + Nᵀx + r` into the data (only `Lx = Q x + q` without
     /// `u`); returns `ℓ = ½(xᵀLx + uᵀLu + qᵀx + rᵀu)` (the terminal `½xᵀQx + qᵀx` without `u`).
-    fn cost_and_gradient(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
+    #[inline(always)]
+    fn cost_and_gradient<const FMA: bool>(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
         let (nx, nz) = (self.nx(), self.h.nrows());
         let h = self.h.as_slice();
         let lx = data.lx.as_mut_slice();
         lx.copy_from_slice(self.qvec.as_slice());
-        axpy_columns(h, nz, 0, 0, x, lx);
+        axpy_columns::<FMA>(h, nz, 0, 0, x, lx);
         let Some(u) = u else {
-            return 0.5 * (dot(lx, x) + dot(self.qvec.as_slice(), x));
+            return 0.5 * (dot::<FMA>(lx, x) + dot::<FMA>(self.qvec.as_slice(), x));
         };
         let lu = data.lu.as_mut_slice();
         lu.copy_from_slice(self.rvec.as_slice());
-        axpy_columns(h, nz, nx, nx, u, lu);
+        axpy_columns::<FMA>(h, nz, nx, nx, u, lu);
         if self.has_n {
-            axpy_columns(h, nz, 0, nx, u, lx);
-            axpy_columns(h, nz, nx, 0, x, lu);
+            axpy_columns::<FMA>(h, nz, 0, nx, u, lx);
+            axpy_columns::<FMA>(h, nz, nx, 0, x, lu);
         }
-        0.5 * (dot(lx, x) + dot(self.qvec.as_slice(), x) + dot(lu, u) + dot(self.rvec.as_slice(), u))
+        0.5 * (dot::<FMA>(lx, x)
+            + dot::<FMA>(self.qvec.as_slice(), x)
+            + dot::<FMA>(lu, u)
+            + dot::<FMA>(self.rvec.as_slice(), u))
+    }
+
+    /// `x⁺ = A x + B u + f` and the cost with its gradient.
+    #[inline(always)]
+    fn calc_generic<const FMA: bool>(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+        let nx = self.nx();
+        let xn = data.xnext.as_mut_slice();
+        xn.copy_from_slice(self.f.as_slice());
+        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, 0, x, xn);
+        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, nx, u, xn);
+        data.cost = self.cost_and_gradient::<FMA>(data, x, Some(u));
+    }
+
+    /// [`Self::calc_generic`] compiled with AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn calc_fma(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+        self.calc_generic::<true>(data, x, u);
+    }
+
+    /// The terminal cost and gradient compiled with AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn terminal_fma(&self, data: &mut ActionData, x: &[f64]) -> f64 {
+        self.cost_and_gradient::<true>(data, x, None)
     }
 }
 
@@ -241,12 +331,12 @@ impl ActionModel for LqrModel {
     }
     /// `x⁺ = A x + B u + f` and `ℓ(x, u)`; also leaves `Lx`, `Lu` in the data.
     fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
-        let nx = self.nx();
-        let xn = data.xnext.as_mut_slice();
-        xn.copy_from_slice(self.f.as_slice());
-        axpy_columns(self.ab.as_slice(), nx, 0, 0, x, xn);
-        axpy_columns(self.ab.as_slice(), nx, 0, nx, u, xn);
-        data.cost = self.cost_and_gradient(data, x, Some(u));
+        #[cfg(target_arch = "x86_64")]
+        if fma_available() {
+            // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
+            return unsafe { self.calc_fma(data, x, u) };
+        }
+        self.calc_generic::<false>(data, x, u);
     }
     /// Nothing to do: `Lx`, `Lu` were computed by `calc` at this point and the other blocks are
     /// constant.
@@ -254,7 +344,13 @@ impl ActionModel for LqrModel {
     /// `ℓ_T = ½xᵀQx + qᵀx`, `x⁺ = x`; also leaves `Lx = Q x + q` in the data.
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
         data.xnext.as_mut_slice().copy_from_slice(x);
-        data.cost = self.cost_and_gradient(data, x, None);
+        #[cfg(target_arch = "x86_64")]
+        if fma_available() {
+            // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
+            data.cost = unsafe { self.terminal_fma(data, x) };
+            return;
+        }
+        data.cost = self.cost_and_gradient::<false>(data, x, None);
     }
     /// Nothing to do (`Lx` from `calc_terminal`, `Lxx = Q` constant).
     fn calc_diff_terminal(&self, _data: &mut ActionData, _x: &[f64]) {}

@@ -21,8 +21,12 @@ pub(crate) trait Arith {
     fn splat(a: f64) -> Self::R;
     /// `a·b + c` lane-wise.
     fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
-    /// `a + b` lane-wise.
-    fn add(a: Self::R, b: Self::R) -> Self::R;
+    /// `c − a·b` lane-wise.
+    fn fnmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
+    /// `a·b` lane-wise.
+    fn mul(a: Self::R, b: Self::R) -> Self::R;
+    /// Transpose of the 4×4 block whose columns are `r[0..4]`.
+    fn transpose4(r: [Self::R; 4]) -> [Self::R; 4];
 }
 
 /// AVX2 + FMA (only inside `#[target_feature(enable = "avx2,fma")]` code).
@@ -60,9 +64,32 @@ impl Arith for Fused {
         unsafe { std::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
     }
     #[inline(always)]
-    fn add(a: Self::R, b: Self::R) -> Self::R {
+    fn fnmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
+        // SAFETY: FMA is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_fnmadd_pd(a, b, c) }
+    }
+    #[inline(always)]
+    fn mul(a: Self::R, b: Self::R) -> Self::R {
         // SAFETY: AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_add_pd(a, b) }
+        unsafe { std::arch::x86_64::_mm256_mul_pd(a, b) }
+    }
+    #[inline(always)]
+    fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
+        use std::arch::x86_64::{_mm256_permute2f128_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd};
+        // SAFETY: AVX is enabled in every caller (register-only shuffles).
+        unsafe {
+            // t0 = [r0₀ r1₀ r0₂ r1₂], t1 = [r0₁ r1₁ r0₃ r1₃], t2, t3 likewise from r2, r3
+            let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+            let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+            let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+            let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+            [
+                _mm256_permute2f128_pd::<0x20>(t0, t2),
+                _mm256_permute2f128_pd::<0x20>(t1, t3),
+                _mm256_permute2f128_pd::<0x31>(t0, t2),
+                _mm256_permute2f128_pd::<0x31>(t1, t3),
+            ]
+        }
     }
 }
 
@@ -89,8 +116,16 @@ impl Arith for Plain {
         [a[0] * b[0] + c[0], a[1] * b[1] + c[1], a[2] * b[2] + c[2], a[3] * b[3] + c[3]]
     }
     #[inline(always)]
-    fn add(a: Self::R, b: Self::R) -> Self::R {
-        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    fn fnmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
+        [c[0] - a[0] * b[0], c[1] - a[1] * b[1], c[2] - a[2] * b[2], c[3] - a[3] * b[3]]
+    }
+    #[inline(always)]
+    fn mul(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    #[inline(always)]
+    fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
+        std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
     }
 }
 
@@ -137,94 +172,152 @@ pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
-/// Four output columns at once over rows `r0..m` (multiple-of-4 blocks, scalar tail):
-/// `C[i, j+q] += α·Σ_p A[i, p]·B[p, j+q]`, `q < 4`. Eight independent accumulators hide the FMA
-/// latency (one column at a time is latency-bound: a chain of `k` dependent FMAs).
+/// Where `gemm` starts the destination from.
+#[derive(Clone, Copy)]
+pub(crate) enum Init<'a> {
+    /// `C += α·A·B`.
+    Acc,
+    /// `C = α·A·B`.
+    Zero,
+    /// `C = C₀ + α·A·B`, `C₀` column-major with the given leading dimension.
+    From(&'a [f64], usize),
+}
+
+/// A `4V × NC` register tile at rows `i..i + 4V` of the columns `j..j + NC` (`bc` holds those
+/// columns of `B`): `4V·NC` independent accumulators, one load per 4 rows and one broadcast per
+/// column at each `p`.
 #[inline(always)]
-fn gemm_4cols<A: Arith>(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, j: usize, r0: usize, alpha: f64) {
-    let mut i = r0;
-    while i + 8 <= m {
-        let mut acc = [[A::splat(0.0); 2]; 4];
-        for p in 0..k {
-            let a0 = A::load(&a[p * m + i..]);
-            let a1 = A::load(&a[p * m + i + 4..]);
-            for q in 0..4 {
-                let s = A::splat(alpha * b[(j + q) * k + p]);
-                acc[q][0] = A::fmadd(s, a0, acc[q][0]);
-                acc[q][1] = A::fmadd(s, a1, acc[q][1]);
+fn gemm_tile<A: Arith, const V: usize, const NC: usize>(
+    c: &mut [f64],
+    ldc: usize,
+    init: Init,
+    a: &[f64],
+    lda: usize,
+    bc: &[&[f64]; NC],
+    k: usize,
+    i: usize,
+    j: usize,
+    alpha: f64,
+) {
+    let mut acc = [[A::splat(0.0); V]; NC];
+    for p in 0..k {
+        let col = &a[p * lda + i..p * lda + i + 4 * V];
+        let mut av = [A::splat(0.0); V];
+        for v in 0..V {
+            av[v] = A::load(&col[4 * v..]);
+        }
+        for q in 0..NC {
+            let s = A::splat(bc[q][p]);
+            for v in 0..V {
+                acc[q][v] = A::fmadd(s, av[v], acc[q][v]);
             }
         }
-        for q in 0..4 {
-            let o = (j + q) * m + i;
-            let c0 = A::add(A::load(&c[o..]), acc[q][0]);
-            let c1 = A::add(A::load(&c[o + 4..]), acc[q][1]);
-            A::store(&mut c[o..], c0);
-            A::store(&mut c[o + 4..], c1);
+    }
+    let al = A::splat(alpha);
+    for q in 0..NC {
+        let o = (j + q) * ldc + i;
+        let out = &mut c[o..o + 4 * V];
+        for v in 0..V {
+            let base = match init {
+                Init::Acc => A::load(&out[4 * v..]),
+                Init::Zero => A::splat(0.0),
+                Init::From(c0, ld0) => A::load(&c0[(j + q) * ld0 + i + 4 * v..]),
+            };
+            A::store(&mut out[4 * v..], A::fmadd(al, acc[q][v], base));
         }
+    }
+}
+
+/// Columns `j..j + NC` over rows `r0..m`: 12-, 8- and 4-row tiles, then scalar rows.
+#[inline(always)]
+fn gemm_cols<A: Arith, const NC: usize>(
+    c: &mut [f64],
+    ldc: usize,
+    init: Init,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    ldb: usize,
+    m: usize,
+    k: usize,
+    j: usize,
+    r0: usize,
+    alpha: f64,
+) {
+    let mut bc: [&[f64]; NC] = [&[]; NC];
+    for (q, bq) in bc.iter_mut().enumerate() {
+        *bq = &b[(j + q) * ldb..(j + q) * ldb + k];
+    }
+    let mut i = r0;
+    while NC <= 3 && i + 12 <= m {
+        gemm_tile::<A, 3, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
+        i += 12;
+    }
+    if i + 8 <= m {
+        gemm_tile::<A, 2, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
         i += 8;
     }
     if i + 4 <= m {
-        let mut acc = [A::splat(0.0); 4];
-        for p in 0..k {
-            let a0 = A::load(&a[p * m + i..]);
-            for q in 0..4 {
-                acc[q] = A::fmadd(A::splat(alpha * b[(j + q) * k + p]), a0, acc[q]);
-            }
-        }
-        for q in 0..4 {
-            let o = (j + q) * m + i;
-            let c0 = A::add(A::load(&c[o..]), acc[q]);
-            A::store(&mut c[o..], c0);
-        }
+        gemm_tile::<A, 1, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
         i += 4;
     }
     while i < m {
-        for q in 0..4 {
+        for q in 0..NC {
             let mut acc = 0.0;
             for p in 0..k {
-                acc = A::madd(b[(j + q) * k + p], a[p * m + i], acc);
+                acc = A::madd(bc[q][p], a[p * lda + i], acc);
             }
-            c[(j + q) * m + i] += alpha * acc;
+            let o = (j + q) * ldc + i;
+            let base = match init {
+                Init::Acc => c[o],
+                Init::Zero => 0.0,
+                Init::From(c0, ld0) => c0[(j + q) * ld0 + i],
+            };
+            c[o] = A::madd(alpha, acc, base);
         }
         i += 1;
     }
 }
 
-/// One output column over rows `r0..m`.
+/// `C = init + α·A·B` for an `m × k` matrix `A`, `k × n` `B` and `m × n` `C`, all column-major
+/// with leading dimensions `lda`, `ldb`, `ldc` (the slices start at entry `(0, 0)`); with
+/// `lower`, a column group starting at column `j` only computes rows `4⌊j/4⌋..m` (the lower
+/// triangle and a few entries above it, so blocks start on 4-row boundaries). The groups depend
+/// on `m` only, so two `lower` products with the same `m` compute the same entries.
 #[inline(always)]
-fn gemm_1col<A: Arith>(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, j: usize, r0: usize, alpha: f64) {
-    let mut i = r0;
-    while i + 4 <= m {
-        let (mut e, mut o) = (A::splat(0.0), A::splat(0.0));
-        let mut p = 0;
-        while p + 2 <= k {
-            e = A::fmadd(A::splat(b[j * k + p]), A::load(&a[p * m + i..]), e);
-            o = A::fmadd(A::splat(b[j * k + p + 1]), A::load(&a[(p + 1) * m + i..]), o);
-            p += 2;
+pub(crate) fn gemm<A: Arith>(
+    c: &mut [f64],
+    ldc: usize,
+    init: Init,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    ldb: usize,
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    lower: bool,
+) {
+    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are 12 rows;
+    // 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers)
+    let nc = if m >= 12 { 3 } else { 4 };
+    let mut j = 0;
+    while j < n {
+        let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
+        match (n - j).min(nc) {
+            1 => gemm_cols::<A, 1>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
+            2 => gemm_cols::<A, 2>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
+            3 => gemm_cols::<A, 3>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
+            _ => gemm_cols::<A, 4>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
         }
-        if p < k {
-            e = A::fmadd(A::splat(b[j * k + p]), A::load(&a[p * m + i..]), e);
-        }
-        let sum = A::add(e, o);
-        let cur = A::load(&c[j * m + i..]);
-        A::store(&mut c[j * m + i..], A::fmadd(A::splat(alpha), sum, cur));
-        i += 4;
-    }
-    while i < m {
-        let mut acc = 0.0;
-        for p in 0..k {
-            acc = A::madd(b[j * k + p], a[p * m + i], acc);
-        }
-        c[j * m + i] += alpha * acc;
-        i += 1;
+        j += nc;
     }
 }
 
-/// `C += α·A·B` for an `m × k` matrix `A`, `k × n` `B` and `m × n` `C` (all column-major);
-/// with `lower`, a column group starting at column `j` only computes rows `4⌊j/4⌋..m` (the lower
-/// triangle and a few entries above it, so blocks start on 4-row boundaries).
+/// `C += α·A·B` for contiguous column-major `A` (`m × k`), `B` (`k × n`), `C` (`m × n`).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
+#[cfg(test)]
 pub(crate) fn gemm_nn<A: Arith>(
     c: &mut [f64],
     a: &[f64],
@@ -235,17 +328,144 @@ pub(crate) fn gemm_nn<A: Arith>(
     alpha: f64,
     lower: bool,
 ) {
-    let (c, a, b) = (&mut c[..m * n], &a[..m * k], &b[..k * n]);
-    let mut j = 0;
-    while j + 4 <= n {
-        let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        gemm_4cols::<A>(c, a, b, m, k, j, r0, alpha);
-        j += 4;
+    gemm::<A>(c, m, Init::Acc, a, m, b, k, m, k, n, alpha, lower);
+}
+
+/// Four columns `x[o + q·ld..][..4]`, `q < 4` (no closures: they would not inherit the target
+/// features of the caller).
+#[inline(always)]
+fn load4<A: Arith>(x: &[f64], o: usize, ld: usize) -> [A::R; 4] {
+    [A::load(&x[o..]), A::load(&x[o + ld..]), A::load(&x[o + 2 * ld..]), A::load(&x[o + 3 * ld..])]
+}
+
+/// `dst = srcᵀ` for an `r × c` source (leading dimension `lds`) into a `c × r` destination
+/// (leading dimension `ldd`): 4×4 register transposes, scalar edges.
+#[inline(always)]
+pub(crate) fn transpose<A: Arith>(dst: &mut [f64], ldd: usize, src: &[f64], lds: usize, r: usize, c: usize) {
+    let (r4, c4) = (r / 4 * 4, c / 4 * 4);
+    for j in (0..c4).step_by(4) {
+        for i in (0..r4).step_by(4) {
+            let t = A::transpose4(load4::<A>(src, j * lds + i, lds));
+            for (q, tq) in t.into_iter().enumerate() {
+                A::store(&mut dst[(i + q) * ldd + j..], tq);
+            }
+        }
     }
-    while j < n {
-        let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        gemm_1col::<A>(c, a, b, m, k, j, r0, alpha);
-        j += 1;
+    for j in 0..c {
+        let i0 = if j < c4 { r4 } else { 0 };
+        for i in i0..r {
+            dst[i * ldd + j] = src[j * lds + i];
+        }
+    }
+}
+
+/// Mirrors the lower triangle of an `n × n` column-major matrix into its upper triangle
+/// (off-diagonal 4×4 blocks through register transposes).
+#[inline(always)]
+pub(crate) fn symmetrize_lower<A: Arith>(m: &mut [f64], n: usize) {
+    let n4 = n / 4 * 4;
+    for j in (0..n4).step_by(4) {
+        for i in (j + 4..n4).step_by(4) {
+            let t = A::transpose4(load4::<A>(m, j * n + i, n));
+            for (q, tq) in t.into_iter().enumerate() {
+                A::store(&mut m[(i + q) * n + j..], tq);
+            }
+        }
+    }
+    for j in 0..n {
+        // diagonal blocks and the edge rows below the last full block
+        let i_end = if j < n4 { j / 4 * 4 + 4 } else { n };
+        for i in j + 1..i_end {
+            m[i * n + j] = m[j * n + i];
+        }
+        if j < n4 {
+            for i in n4..n {
+                m[i * n + j] = m[j * n + i];
+            }
+        }
+    }
+}
+
+/// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix with `n` a multiple
+/// of 4 (left-looking over 4-column blocks, 4×4 register tiles; the upper triangle is scratch).
+/// Returns false on a non-positive or non-finite pivot.
+#[inline(always)]
+pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
+    debug_assert_eq!(n & 3, 0);
+    let l = &mut l[..n * n];
+    for j0 in (0..n).step_by(4) {
+        let mut d = [[0.0f64; 4]; 4];
+        let mut inv = [0.0f64; 4];
+        for i0 in (j0..n).step_by(4) {
+            // T = A[I, J] − Σ_{c < j0} L[I, c]·L[J, c]ᵀ
+            let mut t = load4::<A>(l, j0 * n + i0, n);
+            for cc in 0..j0 {
+                let col = &l[cc * n..cc * n + n];
+                let lc = A::load(&col[i0..]);
+                let lj = &col[j0..j0 + 4];
+                for q in 0..4 {
+                    t[q] = A::fnmadd(A::splat(lj[q]), lc, t[q]);
+                }
+            }
+            if i0 == j0 {
+                for q in 0..4 {
+                    A::store(&mut d[q], t[q]);
+                }
+                for q in 0..4 {
+                    let p = d[q][q];
+                    if p <= 0.0 || !p.is_finite() {
+                        return false;
+                    }
+                    let s = p.sqrt();
+                    d[q][q] = s;
+                    inv[q] = 1.0 / s;
+                    for r in q + 1..4 {
+                        d[q][r] *= inv[q];
+                    }
+                    for q2 in q + 1..4 {
+                        for r in q2..4 {
+                            d[q2][r] -= d[q][r] * d[q][q2];
+                        }
+                    }
+                }
+                for q in 0..4 {
+                    A::store(&mut l[(j0 + q) * n + i0..], A::load(&d[q]));
+                }
+            } else {
+                // T := T·L_JJ⁻ᵀ
+                for q in 0..4 {
+                    for q2 in 0..q {
+                        t[q] = A::fnmadd(A::splat(d[q2][q]), t[q2], t[q]);
+                    }
+                    t[q] = A::mul(t[q], A::splat(inv[q]));
+                    A::store(&mut l[(j0 + q) * n + i0..], t[q]);
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves `R·(L·Lᵀ) = B` for one 4-row panel held in registers: `y[i]` holds rows of column `i`
+/// of `B` on entry and of `R` on exit; `l` is the `C × C` Cholesky factor (column-major) and
+/// `inv` the reciprocals of its diagonal.
+#[inline(always)]
+pub(crate) fn solve_panel<A: Arith, const C: usize>(y: &mut [A::R; C], l: &[f64], inv: &[f64; C]) {
+    let l = &l[..C * C];
+    // Y·Lᵀ = B, right-looking: once Y[:, i] is final, remove it from the later columns
+    for i in 0..C {
+        y[i] = A::mul(y[i], A::splat(inv[i]));
+        let col = &l[i * C..i * C + C];
+        for k in i + 1..C {
+            y[k] = A::fnmadd(A::splat(col[k]), y[i], y[k]);
+        }
+    }
+    // R·L = Y, from the last column
+    for j in (0..C).rev() {
+        y[j] = A::mul(y[j], A::splat(inv[j]));
+        for k in 0..j {
+            y[k] = A::fnmadd(A::splat(l[k * C + j]), y[j], y[k]);
+        }
     }
 }
 
@@ -347,5 +567,104 @@ mod tests {
         assert!((r * &spd - bm).amax() < 1e-12);
         let mut not_pd = -DMatrix::<f64>::identity(2, 2);
         assert!(!cholesky::<Plain>(not_pd.as_mut_slice(), 2));
+    }
+
+    fn check_register_kernels<A: Arith>() {
+        // gemm with leading dimensions, an initial matrix, the lower flag and every column remainder
+        for (m, k, n) in [(5, 3, 4), (12, 12, 12), (13, 7, 6), (24, 12, 1), (9, 4, 11)] {
+            let a = DMatrix::from_fn(m + 2, k, |i, j| (i as f64 * 0.7 - j as f64 * 1.3).sin());
+            let b = DMatrix::from_fn(k + 1, n, |i, j| (i as f64 + 2.0 * j as f64).cos());
+            let c0 = DMatrix::from_fn(m + 3, n, |i, j| (i * 3 + j) as f64 * 0.1);
+            let mut c = DMatrix::from_element(m + 1, n, f64::NAN);
+            let (ldc, lda, ldb, ld0) = (m + 1, m + 2, k + 1, m + 3);
+            gemm::<A>(
+                c.as_mut_slice(),
+                ldc,
+                Init::From(&c0.as_slice()[1..], ld0),
+                &a.as_slice()[2..],
+                lda,
+                b.as_slice(),
+                ldb,
+                m - 1,
+                k,
+                n,
+                -2.0,
+                false,
+            );
+            let expected = c0.view((1, 0), (m - 1, n)) - a.view((2, 0), (m - 1, k)) * b.view((0, 0), (k, n)) * 2.0;
+            assert!((c.view((0, 0), (m - 1, n)) - &expected).amax() < 1e-13, "{m} {k} {n}");
+            let mut cl = DMatrix::from_element(m, n, 0.5);
+            gemm::<A>(cl.as_mut_slice(), m, Init::Acc, a.as_slice(), lda, b.as_slice(), ldb, m, k, n, 1.0, true);
+            let full = DMatrix::from_element(m, n, 0.5) + a.view((0, 0), (m, k)) * b.view((0, 0), (k, n));
+            for j in 0..n {
+                for i in j..m {
+                    assert!((cl[(i, j)] - full[(i, j)]).abs() < 1e-13);
+                }
+            }
+            let mut z = DMatrix::from_element(m, n, 7.0);
+            gemm::<A>(z.as_mut_slice(), m, Init::Zero, a.as_slice(), lda, b.as_slice(), ldb, m, k, n, 1.0, false);
+            assert!((z - full.add_scalar(-0.5)).amax() < 1e-13);
+        }
+        // transpose and symmetrisation, sizes with and without remainders
+        for (r, c) in [(4, 4), (12, 12), (7, 5), (3, 9)] {
+            let s = DMatrix::from_fn(r + 1, c, |i, j| (i * 10 + j) as f64);
+            let mut d = DMatrix::zeros(c + 2, r);
+            transpose::<A>(&mut d.as_mut_slice()[1..], c + 2, s.as_slice(), r + 1, r, c);
+            assert_eq!(d.view((1, 0), (c, r)), s.view((0, 0), (r, c)).transpose());
+        }
+        for n in [1, 4, 7, 12, 13] {
+            let lower = DMatrix::from_fn(n, n, |i, j| if i >= j { (i * 31 + j) as f64 } else { -1.0 });
+            let mut m = lower.clone();
+            symmetrize_lower::<A>(m.as_mut_slice(), n);
+            assert_eq!(m, m.transpose());
+            assert_eq!(m.lower_triangle(), lower.lower_triangle());
+        }
+        // padded Cholesky and the register panel solve
+        let g = DMatrix::from_fn(12, 12, |i, j| ((i * 12 + j) as f64 * 0.37).sin());
+        let mut spd = &g * g.transpose() + DMatrix::identity(12, 12);
+        for i in 9..12 {
+            for j in 0..12 {
+                spd[(i, j)] = if i == j { 1.0 } else { 0.0 };
+                spd[(j, i)] = spd[(i, j)];
+            }
+        }
+        let mut l = spd.clone();
+        assert!(cholesky4::<A>(l.as_mut_slice(), 12));
+        let l = l.lower_triangle();
+        assert!((&l * l.transpose() - &spd).amax() < 1e-12);
+        let mut inv = [0.0; 12];
+        for (i, v) in inv.iter_mut().enumerate() {
+            *v = 1.0 / l[(i, i)];
+        }
+        let bm = DMatrix::from_fn(4, 12, |i, j| if j < 9 { (i + j) as f64 } else { 0.0 });
+        let mut y = [A::splat(0.0); 12];
+        for (j, yj) in y.iter_mut().enumerate() {
+            *yj = A::load(&bm.as_slice()[j * 4..]);
+        }
+        solve_panel::<A, 12>(&mut y, l.as_slice(), &inv);
+        let mut r = DMatrix::zeros(4, 12);
+        for (j, yj) in y.iter().enumerate() {
+            A::store(&mut r.as_mut_slice()[j * 4..], *yj);
+        }
+        assert!((r * &spd - bm).amax() < 1e-11);
+        let mut not_pd = -DMatrix::<f64>::identity(4, 4);
+        assert!(!cholesky4::<A>(not_pd.as_mut_slice(), 4));
+        let t = A::transpose4([
+            A::load(&[0.0, 1.0, 2.0, 3.0]),
+            A::load(&[4.0, 5.0, 6.0, 7.0]),
+            A::load(&[8.0, 9.0, 10.0, 11.0]),
+            A::load(&[12.0, 13.0, 14.0, 15.0]),
+        ]);
+        let mut row = [0.0; 4];
+        A::store(&mut row, t[1]);
+        assert_eq!(row, [1.0, 5.0, 9.0, 13.0]);
+    }
+
+    #[test]
+    fn register_kernels_match_nalgebra() {
+        check_register_kernels::<Plain>();
+        if fma_available() {
+            check_register_kernels::<Fused>();
+        }
     }
 }

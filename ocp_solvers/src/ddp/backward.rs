@@ -1,8 +1,11 @@
 //! The Riccati backward pass (Gauss–Newton DDP), with the box-QP gains of the box variants.
 
-use super::workspace::{NodeWork, Workspace};
+use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
-use crate::kernels::{axpy, cholesky, dispatch, gemm_nn, solve_right_llt, symmetrize_from_lower, Arith};
+use crate::kernels::{
+    cholesky, cholesky4, dispatch, gemm, solve_panel, solve_right_llt, symmetrize_from_lower, symmetrize_lower,
+    transpose, Arith, Init,
+};
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
 
@@ -31,46 +34,44 @@ fn finite(v: &[f64]) -> bool {
     v.iter().all(|a| a.is_finite())
 }
 
-/// `W = V'xx·[Fx Fu]`, `Q = L + [Fx Fu]ᵀW` (lower triangle), `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀV'x`,
-/// and `Qxu = Quxᵀ`.
+/// `W = V'xx·[Fx Fu]`, `Q = L + [Fx Fu]ᵀW` (lower triangles of `Qxx`, `Quu` and the full `Qxu`
+/// block) and `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀV'x`.
 #[inline(always)]
 fn q_function_generic<A: Arith>(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) {
     let (ndx, nu) = (d.lx.len(), nw.nu);
     let nz = ndx + nu;
-    // W[:, j] = Σ_p V'xx[:, p]·[Fx Fu][p, j]
+    let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
     let w = nw.w.as_mut_slice();
-    w.iter_mut().for_each(|a| *a = 0.0);
-    gemm_nn::<A>(&mut w[..ndx * ndx], vxx1.as_slice(), d.fx.as_slice(), ndx, ndx, ndx, 1.0, false);
-    gemm_nn::<A>(&mut w[ndx * ndx..], vxx1.as_slice(), d.fu.as_slice(), ndx, ndx, nu, 1.0, false);
+    let (wx, wu) = w.split_at_mut(ndx * ndx);
     // [Fx Fu]ᵀ, so that Q = L + [Fx Fu]ᵀ W runs in column (axpy) form
     let ft = nw.fxfut.as_mut_slice();
-    for (j, col) in d.fx.as_slice().chunks_exact(ndx).chain(d.fu.as_slice().chunks_exact(ndx)).enumerate() {
-        for (p, &v) in col.iter().enumerate() {
-            ft[p * nz + j] = v;
-        }
-    }
+    transpose::<A>(ft, nz, fx, ndx, ndx, ndx);
+    transpose::<A>(&mut ft[ndx..], nz, fu, ndx, ndx, nu);
+    let ft = nw.fxfut.as_slice();
     let q = nw.q.as_mut_slice();
-    for j in 0..ndx {
-        q[j * nz..j * nz + ndx].copy_from_slice(&d.lxx.as_slice()[j * ndx..(j + 1) * ndx]);
-        for i in 0..nu {
-            q[j * nz + ndx + i] = d.lxu[(j, i)];
-        }
-    }
-    for j in 0..nu {
-        q[(ndx + j) * nz + ndx..(ndx + j + 1) * nz].copy_from_slice(&d.luu.as_slice()[j * nu..(j + 1) * nu]);
-    }
-    gemm_nn::<A>(q, nw.fxfut.as_slice(), nw.w.as_slice(), nz, ndx, nz, 1.0, true);
+    // control columns first: the gains only need them (and Qu)
+    gemm::<A>(wu, ndx, Init::Zero, v, ndx, fu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu.as_slice(), ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(
+        &mut q[ndx * nz + ndx..],
+        nz,
+        Init::From(d.luu.as_slice(), nu),
+        &ft[ndx..],
+        nz,
+        wu,
+        ndx,
+        nu,
+        ndx,
+        nu,
+        1.0,
+        true,
+    );
     let qv = nw.qv.as_mut_slice();
     qv[..ndx].copy_from_slice(d.lx.as_slice());
     qv[ndx..].copy_from_slice(d.lu.as_slice());
-    for p in 0..ndx {
-        axpy::<A>(qv, vx1[p], &nw.fxfut.as_slice()[p * nz..(p + 1) * nz]);
-    }
-    for i in 0..nu {
-        for j in 0..ndx {
-            nw.qxu[(j, i)] = nw.q[(ndx + i, j)];
-        }
-    }
+    gemm::<A>(qv, nz, Init::Acc, ft, nz, vx1.as_slice(), ndx, nz, ndx, 1, 1.0, false);
+    gemm::<A>(wx, ndx, Init::Zero, v, ndx, fx, ndx, ndx, ndx, ndx, 1.0, false);
+    gemm::<A>(q, nz, Init::From(d.lxx.as_slice(), ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
 }
 dispatch!(
     q_function,
@@ -78,16 +79,87 @@ dispatch!(
     q_function_generic
 );
 
-/// Unconstrained gains: Cholesky of `Quu + shift·I`, then `[K k]ᵀ = [Qux | Qu]ᵀ Quu⁻¹` into
-/// `kfb`/`kff`. Returns false when `Quu + shift·I` is not positive definite.
+/// Register-panel gains for `nu` padded to `C`: Cholesky of the padded `Quu + shift·I`, then
+/// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed.
 #[inline(always)]
-fn unconstrained_gains_generic<A: Arith>(
+fn panel_gains<A: Arith, const C: usize>(
     nw: &mut NodeWork,
     shift: f64,
     kfb: &mut DMatrix<f64>,
     kff: &mut DVector<f64>,
 ) -> bool {
-    let (nu, ndx) = (nw.nu, nw.qxu.nrows());
+    let (nu, ndx) = (nw.nu, nw.q.nrows() - nw.nu);
+    let nz = ndx + nu;
+    let q = nw.q.as_slice();
+    let l = &mut nw.llt.as_mut_slice()[..C * C];
+    for j in 0..C {
+        let col = &mut l[j * C..(j + 1) * C];
+        if j < nu {
+            col[j..nu].copy_from_slice(&q[(ndx + j) * nz + ndx + j..(ndx + j) * nz + nz]);
+            col[j] += shift;
+            col[nu..].iter_mut().for_each(|a| *a = 0.0);
+        } else {
+            col[j..].iter_mut().for_each(|a| *a = 0.0);
+            col[j] = 1.0;
+        }
+    }
+    if !cholesky4::<A>(l, C) {
+        return false;
+    }
+    let l = &*l;
+    let mut inv = [0.0; C];
+    for (i, v) in inv.iter_mut().enumerate() {
+        *v = 1.0 / l[i * C + i];
+    }
+    let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
+    let m = ndx + 1;
+    for r in (0..m).step_by(4) {
+        // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
+        let mut y = [A::splat(0.0); C];
+        for i in 0..nu {
+            let qi = &q[(ndx + i) * nz..(ndx + i) * nz + ndx];
+            y[i] = if r + 4 <= ndx {
+                A::load(&qi[r..])
+            } else {
+                let mut b = [0.0; 4];
+                for (a, ba) in b.iter_mut().enumerate() {
+                    if r + a < ndx {
+                        *ba = qi[r + a];
+                    } else if r + a == ndx {
+                        *ba = nw.qv[ndx + i];
+                    }
+                }
+                A::load(&b)
+            };
+        }
+        solve_panel::<A, C>(&mut y, l, &inv);
+        for g in (0..C).step_by(4) {
+            // t[a] = K[g..g+4, r+a] (k for r + a = ndx)
+            let t = A::transpose4([y[g], y[g + 1], y[g + 2], y[g + 3]]);
+            for (a, ta) in t.into_iter().enumerate() {
+                let dst = match r + a {
+                    col if col < ndx => &mut kfb[col * nu..(col + 1) * nu],
+                    col if col == ndx => &mut *kff,
+                    _ => break,
+                };
+                if g + 4 <= nu {
+                    A::store(&mut dst[g..], ta);
+                } else {
+                    let mut tmp = [0.0; 4];
+                    A::store(&mut tmp, ta);
+                    dst[g..].copy_from_slice(&tmp[..nu - g]);
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Column-kernel gains for large `nu`: Cholesky of `Quu + shift·I` and `[K k]ᵀ` by
+/// `solve_right_llt`.
+#[inline(always)]
+fn column_gains<A: Arith>(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool {
+    let (nu, ndx) = (nw.nu, nw.q.nrows() - nw.nu);
     for j in 0..nu {
         for i in j..nu {
             nw.quu[(i, j)] = nw.q[(ndx + i, ndx + j)];
@@ -99,7 +171,8 @@ fn unconstrained_gains_generic<A: Arith>(
     }
     let m = ndx + 1;
     for i in 0..nu {
-        nw.rt.as_mut_slice()[i * m..i * m + ndx].copy_from_slice(&nw.qxu.as_slice()[i * ndx..(i + 1) * ndx]);
+        let qxu_i = &nw.q.as_slice()[(ndx + i) * (ndx + nu)..(ndx + i) * (ndx + nu) + ndx];
+        nw.rt.as_mut_slice()[i * m..i * m + ndx].copy_from_slice(qxu_i);
         nw.rt[(ndx, i)] = nw.qv[ndx + i];
     }
     solve_right_llt::<A>(nw.rt.as_mut_slice(), nw.quu.as_slice(), m, nu);
@@ -110,6 +183,27 @@ fn unconstrained_gains_generic<A: Arith>(
         kff[i] = nw.rt[(ndx, i)];
     }
     true
+}
+
+/// Unconstrained gains: Cholesky of `Quu + shift·I`, then `[K k]ᵀ = [Qxu; Quᵀ] Quu⁻¹` into
+/// `kfb`/`kff`. Returns false when `Quu + shift·I` is not positive definite.
+#[inline(always)]
+fn unconstrained_gains_generic<A: Arith>(
+    nw: &mut NodeWork,
+    shift: f64,
+    kfb: &mut DMatrix<f64>,
+    kff: &mut DVector<f64>,
+) -> bool {
+    match nw.nu.div_ceil(4) * 4 {
+        _ if nw.nu > MAX_REGISTER_NU => column_gains::<A>(nw, shift, kfb, kff),
+        0 => true,
+        4 => panel_gains::<A, 4>(nw, shift, kfb, kff),
+        8 => panel_gains::<A, 8>(nw, shift, kfb, kff),
+        12 => panel_gains::<A, 12>(nw, shift, kfb, kff),
+        16 => panel_gains::<A, 16>(nw, shift, kfb, kff),
+        20 => panel_gains::<A, 20>(nw, shift, kfb, kff),
+        _ => panel_gains::<A, 24>(nw, shift, kfb, kff),
+    }
 }
 dispatch!(
     unconstrained_gains,
@@ -122,25 +216,67 @@ dispatch!(
 fn value_hessian_generic<A: Arith>(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) {
     let (ndx, nu) = (vxx.nrows(), nw.nu);
     let nz = ndx + nu;
+    let q = nw.q.as_slice();
     let v = vxx.as_mut_slice();
-    // column j, rows from the 4-row boundary at or above the diagonal (Q holds the full Qxx there)
-    for j in 0..ndx {
-        let r0 = j / 4 * 4;
-        v[j * ndx + r0..(j + 1) * ndx].copy_from_slice(&nw.q.as_slice()[j * nz + r0..j * nz + ndx]);
-        let vj = &mut v[j * ndx + r0..(j + 1) * ndx];
-        for p in 0..nu {
-            axpy::<A>(vj, -kfb[(p, j)], &nw.qxu.as_slice()[p * ndx + r0..(p + 1) * ndx]);
-        }
-    }
-    symmetrize_from_lower(vxx);
+    gemm::<A>(v, ndx, Init::From(q, nz), &q[ndx * nz..], nz, kfb.as_slice(), nu, ndx, nu, ndx, -1.0, true);
+    symmetrize_lower::<A>(v, ndx);
     for i in 0..ndx {
-        vxx[(i, i)] += preg;
+        v[i * ndx + i] += preg;
     }
 }
 dispatch!(
     value_hessian,
     fn(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) -> (),
     value_hessian_generic
+);
+
+/// `Vx = Qx − Qxu·k`; returns `Qu·k`.
+#[inline(always)]
+fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64 {
+    let (ndx, nu) = (vx.len(), nw.nu);
+    let nz = ndx + nu;
+    let (q, qv) = (nw.q.as_slice(), nw.qv.as_slice());
+    gemm::<A>(
+        vx.as_mut_slice(),
+        ndx,
+        Init::From(qv, nz),
+        &q[ndx * nz..],
+        nz,
+        kff.as_slice(),
+        nu,
+        ndx,
+        nu,
+        1,
+        -1.0,
+        false,
+    );
+    qv[ndx..].iter().zip(kff.iter()).fold(0.0, |s, (a, b)| A::madd(*a, *b, s))
+}
+dispatch!(value_gradient, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64, value_gradient_generic);
+
+/// The gap terms of a node: `dx = Vxx·f`, `Vx += dx`; returns `(Vx·f, fᵀVxx f)` (with the updated
+/// `Vx`).
+#[inline(always)]
+fn gap_terms_generic<A: Arith>(
+    vx: &mut DVector<f64>,
+    vxx: &DMatrix<f64>,
+    f: &DVector<f64>,
+    dx: &mut DVector<f64>,
+) -> (f64, f64) {
+    let n = vx.len();
+    gemm::<A>(dx.as_mut_slice(), n, Init::Zero, vxx.as_slice(), n, f.as_slice(), n, n, n, 1, 1.0, false);
+    let (mut vf, mut fvf) = (0.0, 0.0);
+    for ((v, &d), &fi) in vx.iter_mut().zip(dx.iter()).zip(f.iter()) {
+        *v += d;
+        vf = A::madd(*v, fi, vf);
+        fvf = A::madd(fi, d, fvf);
+    }
+    (vf, fvf)
+}
+dispatch!(
+    gap_terms,
+    fn(vx: &mut DVector<f64>, vxx: &DMatrix<f64>, f: &DVector<f64>, dx: &mut DVector<f64>) -> (f64, f64),
+    gap_terms_generic
 );
 
 /// Box gains: `δu* = argmin ½δuᵀH δu + Quᵀδu` over `lb − ū ≤ δu ≤ ub − ū` with
@@ -156,7 +292,7 @@ fn box_gains(
     kff: &mut DVector<f64>,
     opt: &SolverOptions,
 ) -> bool {
-    let (nu, ndx) = (nw.nu, nw.qxu.nrows());
+    let (nu, ndx) = (nw.nu, nw.q.nrows() - nw.nu);
     for j in 0..nu {
         for i in j..nu {
             nw.quu[(i, j)] = nw.q[(ndx + i, ndx + j)];
@@ -191,7 +327,7 @@ fn box_gains(
     // `lb` is free scratch now
     for j in 0..ndx {
         for (a, &i) in free.iter().enumerate() {
-            nw.lb[a] = nw.qxu[(j, i)];
+            nw.lb[a] = nw.q[(j, ndx + i)];
         }
         qp.solve_free(&mut nw.lb.as_mut_slice()[..nf]);
         for (a, &i) in free.iter().enumerate() {
@@ -231,15 +367,12 @@ impl DdpSolver {
         }
         vx[t_end].copy_from(&dt.lx);
         if !feasible {
-            vx[t_end].gemv(1.0, &vxx[t_end], &fs[t_end], 1.0);
+            let (vf, fvf) = gap_terms(&mut vx[t_end], &vxx[t_end], &fs[t_end], dx);
+            imp.vx_f += vf;
+            imp.f_vxx_f += fvf;
         }
         if !finite(vx[t_end].as_slice()) || !finite(vxx[t_end].as_slice()) {
             return Err(BackwardFailure::NonFinite(t_end));
-        }
-        if !feasible {
-            imp.vx_f += vx[t_end].dot(&fs[t_end]);
-            dx.gemv(1.0, &vxx[t_end], &fs[t_end], 0.0);
-            imp.f_vxx_f += fs[t_end].dot(dx);
         }
 
         for t in (0..t_end).rev() {
@@ -276,9 +409,7 @@ impl DdpSolver {
             imp.max_shift = imp.max_shift.max(local);
             let (kf, kk) = (&kfb[t], &kff[t]);
             // Vx = Qx − Qxu k + Kᵀ (H k − Qu)   (the last term vanishes without active bounds)
-            vx_t.copy_from(&nw.qv.rows(0, ndx));
-            vx_t.gemv(-1.0, &nw.qxu, kk, 1.0);
-            let qu_k = nw.qv.rows(ndx, nu).dot(kk);
+            let qu_k = value_gradient(nw, vx_t, kk);
             let k_quu_k = if bounds.is_some() {
                 // quu holds the full shifted Hessian H in the box case
                 nw.tmp.gemv(1.0, &nw.quu, kk, 0.0);
@@ -293,15 +424,12 @@ impl DdpSolver {
             imp.qu_k += qu_k;
             imp.k_quu_k += k_quu_k;
             if !feasible {
-                vx_t.gemv(1.0, vxx_t, &fs[t], 1.0);
+                let (vf, fvf) = gap_terms(vx_t, vxx_t, &fs[t], dx);
+                imp.vx_f += vf;
+                imp.f_vxx_f += fvf;
             }
             if !finite(vx_t.as_slice()) || !finite(vxx_t.as_slice()) {
                 return Err(BackwardFailure::NonFinite(t));
-            }
-            if !feasible {
-                imp.vx_f += vx_t.dot(&fs[t]);
-                dx.gemv(1.0, vxx_t, &fs[t], 0.0);
-                imp.f_vxx_f += fs[t].dot(dx);
             }
         }
         Ok(imp)

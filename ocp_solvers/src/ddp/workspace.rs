@@ -3,6 +3,9 @@
 use crate::box_qp::BoxQp;
 use ocp_core::{DMatrix, DVector, ShootingProblem};
 
+/// Largest `nu` handled by the register-panel gains (larger nodes use the column kernels).
+pub(crate) const MAX_REGISTER_NU: usize = 24;
+
 /// Buffers of one running node with `nu` controls.
 pub(crate) struct NodeWork {
     pub nu: usize,
@@ -10,15 +13,19 @@ pub(crate) struct NodeWork {
     pub fxfut: DMatrix<f64>,
     /// `V'xx·[Fx Fu]`.
     pub w: DMatrix<f64>,
-    /// `[[Qxx, ·], [Qux, Quu]]` (lower triangle valid).
+    /// `[[Qxx, Qxu], [·, Quu]]`: the lower triangles of `Qxx` and `Quu` (from the 4-row block
+    /// at or above the diagonal) and the full `Qxu` block; `Qux` is not formed.
     pub q: DMatrix<f64>,
     /// `[Qx; Qu]`.
     pub qv: DVector<f64>,
-    /// Regularised `Quu` (Cholesky factor, or the box-QP Hessian).
+    /// Regularised `Quu` (Cholesky factor for `nu` above the register kernels, or the box-QP
+    /// Hessian).
     pub quu: DMatrix<f64>,
-    /// `Qxu = Quxᵀ`, `ndx × nu`.
-    pub qxu: DMatrix<f64>,
-    /// `[Qux | Qu]ᵀ`, then the transposed gains `[K | k]ᵀ`, `(ndx + 1) × nu`.
+    /// Cholesky factor of `Quu + shift·I` padded with an identity block to `nu` rounded up to a
+    /// multiple of 4 (`0 × 0` when `nu` exceeds the register kernels).
+    pub llt: DMatrix<f64>,
+    /// `[Qux | Qu]ᵀ`, then the transposed gains `[K | k]ᵀ`, `(ndx + 1) × nu` (only for `nu`
+    /// above the register kernels).
     pub rt: DMatrix<f64>,
     /// Box bounds on the step `δu`.
     pub lb: DVector<f64>,
@@ -36,8 +43,12 @@ impl NodeWork {
             q: DMatrix::zeros(ndx + nu, ndx + nu),
             qv: DVector::zeros(ndx + nu),
             quu: DMatrix::zeros(nu, nu),
-            qxu: DMatrix::zeros(ndx, nu),
-            rt: DMatrix::zeros(ndx + 1, nu),
+            llt: if nu <= MAX_REGISTER_NU {
+                DMatrix::zeros(nu.div_ceil(4) * 4, nu.div_ceil(4) * 4)
+            } else {
+                DMatrix::zeros(0, 0)
+            },
+            rt: if nu <= MAX_REGISTER_NU { DMatrix::zeros(0, 0) } else { DMatrix::zeros(ndx + 1, nu) },
             lb: DVector::zeros(nu),
             ub: DVector::zeros(nu),
             tmp: DVector::zeros(nu),
