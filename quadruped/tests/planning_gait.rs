@@ -59,10 +59,8 @@ fn walk_has_one_swing_foot_per_quarter() {
         let p = g.phase(i).unwrap();
         assert_eq!(p.nodes, 4);
         assert_eq!(p.stance_count(), 3);
-        for f in 0..4 {
-            if !p.stance[f] {
-                swings[f] += 1;
-            }
+        for (count, stance) in swings.iter_mut().zip(p.stance) {
+            *count += usize::from(!stance);
         }
     }
     assert_eq!(swings, [1, 1, 1, 1]);
@@ -234,7 +232,10 @@ fn invalid_gaits_give_typed_errors() {
     assert!(matches!(Gait::trot(-1.0, DT).unwrap_err(), GaitError::InvalidPeriod { .. }));
 
     let err = Gait::trot(0.30, DT).unwrap_err();
-    assert_eq!(err.to_string(), "a two-beat gait needs a period that splits into 2 equal whole-node parts, got 15 nodes");
+    assert_eq!(
+        err.to_string(),
+        "a two-beat gait needs a period that splits into 2 equal whole-node parts, got 15 nodes"
+    );
     let err = Gait::walk(0.36, DT).unwrap_err();
     assert_eq!(err.to_string(), "a walk needs a period that splits into 4 equal whole-node parts, got 18 nodes");
     let err = Gait::walking_trot(0.04, DT).unwrap_err();

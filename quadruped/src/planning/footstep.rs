@@ -205,25 +205,23 @@ impl FootstepPlanner {
                 PlannedPhase { phase, start_node, start_time, touchdown: [false; 4], footholds: [None; 4] };
             match previous {
                 None => {
-                    for f in 0..4 {
-                        planned.footholds[f] = phase.stance[f].then_some(input.feet[f]);
-                    }
+                    planned.footholds = std::array::from_fn(|f| phase.stance[f].then_some(input.feet[f]));
                 }
                 Some(prev) => {
                     let (s, c) = (omega * start_time).sin_cos();
                     let (dx, dy) = yaw_rate_displacement(vx, vy, omega, start_time);
-                    for f in 0..4 {
-                        if !phase.stance[f] {
-                            continue;
-                        }
-                        planned.footholds[f] = if prev.phase.stance[f] {
-                            prev.footholds[f]
-                        } else {
-                            planned.touchdown[f] = true;
+                    let lands = |f: usize| phase.stance[f] && !prev.phase.stance[f];
+                    planned.touchdown = std::array::from_fn(lands);
+                    planned.footholds = std::array::from_fn(|f| {
+                        if lands(f) {
                             let p = targets[f];
                             Some(Vector3::new(c * p.x - s * p.y + dx, s * p.x + c * p.y + dy, p.z))
-                        };
-                    }
+                        } else if phase.stance[f] {
+                            prev.footholds[f]
+                        } else {
+                            None
+                        }
+                    });
                 }
             }
             if !out.push(planned) {

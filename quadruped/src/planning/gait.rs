@@ -58,7 +58,8 @@ fn check_dt(dt: f64) -> Result<(), GaitError> {
 }
 
 fn split(gait: &'static str, nodes: usize, parts: usize) -> Result<usize, GaitError> {
-    if nodes % parts == 0 {
+    let remainder = nodes % parts;
+    if remainder == 0 {
         Ok(nodes / parts)
     } else {
         Err(GaitError::PeriodNotDivisible { gait, nodes, parts })
