@@ -1,0 +1,18 @@
+//! The MPC of the four OCPs (book: `docs/mpc.md`).
+//!
+//! | piece | file |
+//! |---|---|
+//! | OCP kinds and settings | `settings.rs` |
+//! | node sequence of a horizon (force, step and time nodes) | `layout.rs` |
+//! | the controller (build, warm start, solve, outputs) | `controller.rs` |
+//! | per-node foothold targets from the footstep plan | `targets.rs` |
+
+mod controller;
+mod layout;
+mod settings;
+mod targets;
+
+pub use controller::{Mpc, MpcInput, MpcOutput};
+pub use layout::{horizon_layout, NodeKind};
+pub use settings::{MpcSettings, OcpKind};
+pub use targets::targets_from_plan;

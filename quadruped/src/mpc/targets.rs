@@ -1,0 +1,23 @@
+//! Per-node foothold targets of the MPC from the footstep planner's plan.
+
+use crate::planning::{Foot, FootholdPlan};
+
+/// `targets[k][i]`, `k = 0 ..= n`: where foot `i` stands at node `k` if it is in stance then, else
+/// where it lands next (the first later phase in which it is in stance); the current position
+/// when the plan says nothing.
+pub fn targets_from_plan(plan: &FootholdPlan, n: usize, feet: &[[f64; 2]; 4]) -> Vec<[[f64; 2]; 4]> {
+    (0..=n)
+        .map(|k| {
+            let mut t = *feet;
+            for foot in Foot::ALL {
+                let i = foot.index();
+                let here = plan.foothold_at_node(k, foot);
+                let next = || plan.as_slice().iter().filter(|p| p.start_node > k).find_map(|p| p.foothold(foot));
+                if let Some(f) = here.or_else(next) {
+                    t[i] = [f[0], f[1]];
+                }
+            }
+            t
+        })
+        .collect()
+}
