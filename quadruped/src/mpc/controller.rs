@@ -42,6 +42,8 @@ pub struct MpcOutput {
     pub iterations: usize,
     /// Final cost.
     pub cost: f64,
+    /// Forces of every force node `0 .. n` (the whole predicted force trajectory).
+    pub force_plan: Vec<[f64; 12]>,
     /// Predicted centroidal states at the force nodes `0 ..= n`.
     pub predicted: Vec<[f64; 12]>,
     /// Footholds after the optimisation: the next landing position of each foot (footstep and
@@ -280,11 +282,15 @@ impl Mpc {
         let mut forces = [0.0; 12];
         forces.copy_from_slice(us[first_force].as_slice());
         let mut predicted = Vec::with_capacity(n + 1);
+        let mut force_plan = Vec::with_capacity(n);
         for (j, node) in layout.iter().enumerate() {
             if matches!(node, NodeKind::Force(_)) {
                 let mut x = [0.0; 12];
                 x.copy_from_slice(&xs[j].as_slice()[..12]);
                 predicted.push(x);
+                let mut f = [0.0; 12];
+                f.copy_from_slice(us[j].as_slice());
+                force_plan.push(f);
             }
         }
         let mut x = [0.0; 12];
@@ -311,6 +317,7 @@ impl Mpc {
             .collect();
         let out = MpcOutput {
             phase_dts,
+            force_plan,
             forces,
             status,
             iterations: solver.iterations(),
