@@ -446,27 +446,45 @@ pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
     true
 }
 
+/// Runs `$body` with the constant `$i` bound to each of the listed indices, in order: nested
+/// loops whose trip counts depend on an outer index are not fully unrolled by LLVM, so arrays of
+/// registers indexed by both would live on the stack; with `$i` constant they stay in registers.
+macro_rules! for_each_const {
+    ($i:ident in [$($n:literal)*] $body:block) => {
+        $({
+            const $i: usize = $n;
+            $body
+        })*
+    };
+}
+
+pub(crate) use for_each_const;
+
 /// Solves `R·(L·Lᵀ) = B` for one 4-row panel held in registers: `y[i]` holds rows of column `i`
 /// of `B` on entry and of `R` on exit; `l` is the `C × C` Cholesky factor (column-major) and
-/// `inv` the reciprocals of its diagonal.
+/// `inv` the reciprocals of its diagonal. `C ≤ 24`.
 #[inline(always)]
 pub(crate) fn solve_panel<A: Arith, const C: usize>(y: &mut [A::R; C], l: &[f64], inv: &[f64; C]) {
+    const { assert!(C <= 24) };
     let l = &l[..C * C];
     // Y·Lᵀ = B, right-looking: once Y[:, i] is final, remove it from the later columns
-    for i in 0..C {
-        y[i] = A::mul(y[i], A::splat(inv[i]));
-        let col = &l[i * C..i * C + C];
-        for k in i + 1..C {
-            y[k] = A::fnmadd(A::splat(col[k]), y[i], y[k]);
+    for_each_const!(I in [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23] {
+        if I < C {
+            y[I] = A::mul(y[I], A::splat(inv[I]));
+            for k in I + 1..C {
+                y[k] = A::fnmadd(A::splat(l[I * C + k]), y[I], y[k]);
+            }
         }
-    }
+    });
     // R·L = Y, from the last column
-    for j in (0..C).rev() {
-        y[j] = A::mul(y[j], A::splat(inv[j]));
-        for k in 0..j {
-            y[k] = A::fnmadd(A::splat(l[k * C + j]), y[j], y[k]);
+    for_each_const!(J in [23 22 21 20 19 18 17 16 15 14 13 12 11 10 9 8 7 6 5 4 3 2 1 0] {
+        if J < C {
+            y[J] = A::mul(y[J], A::splat(inv[J]));
+            for k in 0..J {
+                y[k] = A::fnmadd(A::splat(l[k * C + J]), y[J], y[k]);
+            }
         }
-    }
+    });
 }
 
 /// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix (right-looking,

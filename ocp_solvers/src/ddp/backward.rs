@@ -3,8 +3,8 @@
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
-    cholesky, cholesky4, dispatch, gemm, solve_panel, solve_right_llt, symmetrize_from_lower, symmetrize_lower,
-    transpose, Arith, Init,
+    cholesky, cholesky4, dispatch, for_each_const, gemm, solve_panel, solve_right_llt, symmetrize_from_lower,
+    symmetrize_lower, transpose, Arith, Init,
 };
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
@@ -115,8 +115,12 @@ fn panel_gains<A: Arith, const C: usize>(
     let m = ndx + 1;
     for r in (0..m).step_by(4) {
         // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
+        // (constant trip counts and indices throughout: `y` must stay in registers)
         let mut y = [A::splat(0.0); C];
-        for i in 0..nu {
+        for i in 0..C {
+            if i >= nu {
+                break;
+            }
             let qi = &q[(ndx + i) * nz..(ndx + i) * nz + ndx];
             y[i] = if r + 4 <= ndx {
                 A::load(&qi[r..])
@@ -133,24 +137,26 @@ fn panel_gains<A: Arith, const C: usize>(
             };
         }
         solve_panel::<A, C>(&mut y, l, &inv);
-        for g in (0..C).step_by(4) {
-            // t[a] = K[g..g+4, r+a] (k for r + a = ndx)
-            let t = A::transpose4([y[g], y[g + 1], y[g + 2], y[g + 3]]);
-            for (a, ta) in t.into_iter().enumerate() {
-                let dst = match r + a {
-                    col if col < ndx => &mut kfb[col * nu..(col + 1) * nu],
-                    col if col == ndx => &mut *kff,
-                    _ => break,
-                };
-                if g + 4 <= nu {
-                    A::store(&mut dst[g..], ta);
-                } else {
-                    let mut tmp = [0.0; 4];
-                    A::store(&mut tmp, ta);
-                    dst[g..].copy_from_slice(&tmp[..nu - g]);
+        for_each_const!(G in [0 4 8 12 16 20] {
+            if G < C {
+                // t[a] = K[G..G+4, r+a] (k for r + a = ndx)
+                let t = A::transpose4([y[G], y[G + 1], y[G + 2], y[G + 3]]);
+                for (a, ta) in t.into_iter().enumerate() {
+                    let dst = match r + a {
+                        col if col < ndx => &mut kfb[col * nu..(col + 1) * nu],
+                        col if col == ndx => &mut *kff,
+                        _ => break,
+                    };
+                    if G + 4 <= nu {
+                        A::store(&mut dst[G..], ta);
+                    } else {
+                        let mut tmp = [0.0; 4];
+                        A::store(&mut tmp, ta);
+                        dst[G..].copy_from_slice(&tmp[..nu - G]);
+                    }
                 }
             }
-        }
+        });
     }
     true
 }
