@@ -464,6 +464,7 @@ pub(crate) use for_each_const;
 /// of `B` on entry and of `R` on exit; `l` is the `C × C` Cholesky factor (column-major) and
 /// `inv` the reciprocals of its diagonal. `C ≤ 24`.
 #[inline(always)]
+#[allow(clippy::reversed_empty_ranges)] // `0..J` with the constant `J = 0`
 pub(crate) fn solve_panel<A: Arith, const C: usize>(y: &mut [A::R; C], l: &[f64], inv: &[f64; C]) {
     const { assert!(C <= 24) };
     let l = &l[..C * C];
