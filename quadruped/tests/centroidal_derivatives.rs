@@ -64,9 +64,11 @@ fn force_nodes_pass_the_derivative_checker_on_every_branch() {
         let layout = layouts[case % 4];
         let lever = if (case / 4) % 2 == 0 { LeverArm::Reference } else { LeverArm::State };
         let scheme = if (case / 8) % 2 == 0 { Integration::Implicit } else { Integration::Explicit };
-        let mut weights = ForceWeights::default();
-        weights.shoulder_form = if (case / 16) % 2 == 0 { ShoulderForm::Squared } else { ShoulderForm::Linear };
-        weights.friction = 10.0;
+        let weights = ForceWeights {
+            shoulder_form: if (case / 16) % 2 == 0 { ShoulderForm::Squared } else { ShoulderForm::Linear },
+            friction: 10.0,
+            ..ForceWeights::default()
+        };
         let terminal = r.random_bool(0.15);
         let spec = random_spec(&mut r, &params, terminal);
         let model = ForceModel::new(&params, &weights, layout, lever, scheme, spec.clone());

@@ -31,6 +31,18 @@ pub struct MpcInput<'a> {
     pub targets: &'a [[[f64; 2]; 4]],
 }
 
+/// A cycle's solver (owning the problem) and its warm-start guess.
+pub struct PreparedCycle {
+    /// The solver of this cycle.
+    pub solver: DdpSolver,
+    /// Warm-start states.
+    pub xs: Vec<DVector<f64>>,
+    /// Warm-start controls.
+    pub us: Vec<DVector<f64>>,
+    /// The node sequence.
+    pub layout: Vec<NodeKind>,
+}
+
 /// What the MPC returns.
 #[derive(Debug, Clone)]
 pub struct MpcOutput {
@@ -67,8 +79,11 @@ pub struct MpcOutput {
 /// problem is planned (see `docs/mpc.md`).
 pub struct Mpc {
     settings: MpcSettings,
-    previous: Option<(Vec<NodeKind>, Vec<DVector<f64>>, Vec<DVector<f64>>)>,
+    previous: Option<Solution>,
 }
+
+/// The previous cycle's node sequence and solution.
+type Solution = (Vec<NodeKind>, Vec<DVector<f64>>, Vec<DVector<f64>>);
 
 fn layout_of(kind: OcpKind) -> ParamLayout {
     match kind {
@@ -256,8 +271,9 @@ impl Mpc {
         }
     }
 
-    /// One MPC cycle.
-    pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, OcpError> {
+    /// Builds this cycle's problem and solver and the warm-start guess, without solving (the
+    /// benchmark times iterations on it).
+    pub fn prepare(&self, input: &MpcInput) -> Result<PreparedCycle, OcpError> {
         let s = &self.settings;
         let n = s.nodes;
         if input.references.len() < n + 1 || input.targets.len() < n + 1 {
@@ -268,14 +284,21 @@ impl Mpc {
                 input.targets.len()
             )));
         }
-        let t0 = Instant::now();
         let layout = horizon_layout(s.kind, input.gait, n);
         let pb = self.build(input, &layout)?;
         let mut guess = self.default_guess(input, &pb, &layout);
         self.warm_start(&layout, &mut guess);
         let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
-        let mut solver = DdpSolver::new(kind, pb);
-        let status = solver.solve(&guess.0, &guess.1, s.iterations, false, None)?;
+        Ok(PreparedCycle { solver: DdpSolver::new(kind, pb), xs: guess.0, us: guess.1, layout })
+    }
+
+    /// One MPC cycle.
+    pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, OcpError> {
+        let t0 = Instant::now();
+        let PreparedCycle { mut solver, xs, us, layout } = self.prepare(input)?;
+        let s = &self.settings;
+        let n = s.nodes;
+        let status = solver.solve(&xs, &us, s.iterations, false, None)?;
         let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
         let (xs, us) = (solver.xs().to_vec(), solver.us().to_vec());
         let first_force = layout.iter().position(|n| matches!(n, NodeKind::Force(_))).unwrap_or(0);

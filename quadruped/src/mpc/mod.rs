@@ -6,13 +6,16 @@
 //! | node sequence of a horizon (force, step and time nodes) | `layout.rs` |
 //! | the controller (build, warm start, solve, outputs) | `controller.rs` |
 //! | per-node foothold targets from the footstep plan | `targets.rs` |
+//! | open-loop benchmark scenarios | `scenario.rs` |
 
 mod controller;
 mod layout;
+mod scenario;
 mod settings;
 mod targets;
 
-pub use controller::{Mpc, MpcInput, MpcOutput};
+pub use controller::{Mpc, MpcInput, MpcOutput, PreparedCycle};
 pub use layout::{horizon_layout, NodeKind};
+pub use scenario::{Scenario, ScenarioError, NOMINAL_FEET};
 pub use settings::{MpcSettings, OcpKind};
 pub use targets::targets_from_plan;

@@ -1,0 +1,26 @@
+//! Table I as a criterion benchmark: one DDP iteration of each OCP on the paper's setup, from
+//! an MPC-cycle warm start. `cargo bench -p quadruped --bench ocp -- --noplot`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ocp_solvers::Solver;
+use quadruped::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
+use std::hint::black_box;
+
+fn table_one(c: &mut Criterion) {
+    let sc = Scenario::table_one(0.3).expect("valid scenario");
+    for kind in OcpKind::ALL {
+        let mut mpc = Mpc::new(MpcSettings::new(kind)).expect("valid settings");
+        mpc.solve(&sc.input()).expect("solves");
+        let mut cycle = mpc.prepare(&sc.input()).expect("prepares");
+        c.bench_function(&format!("ddp_iteration/{}", kind.name()), |b| {
+            b.iter(|| black_box(cycle.solver.solve(&cycle.xs, &cycle.us, 1, false, None).expect("solves")))
+        });
+    }
+}
+
+criterion_group! {
+    name = ocp;
+    config = Criterion::default().sample_size(50).measurement_time(std::time::Duration::from_secs(2));
+    targets = table_one
+}
+criterion_main!(ocp);

@@ -1,0 +1,3 @@
+//! The `quadruped` command line: one file per subcommand.
+
+pub mod bench;
