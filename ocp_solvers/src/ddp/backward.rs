@@ -30,8 +30,18 @@ pub(crate) struct Improvement {
     pub max_shift: f64,
 }
 
+/// True when every entry is finite: `a − a` is 0 for finite `a` and NaN for ±∞ and NaN, summed
+/// over four lanes so that the test vectorises (no early exit: the vectors are short).
 fn finite(v: &[f64]) -> bool {
-    v.iter().all(|a| a.is_finite())
+    let mut acc = [0.0f64; 4];
+    let mut chunks = v.chunks_exact(4);
+    for c in &mut chunks {
+        for t in 0..4 {
+            acc[t] += c[t] - c[t];
+        }
+    }
+    let tail = chunks.remainder().iter().fold(0.0, |s, a| s + (a - a));
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail == 0.0
 }
 
 /// `W = V'xx·[Fx Fu]`, `Q = L + [Fx Fu]ᵀW` (lower triangles of `Qxx`, `Quu` and the full `Qxu`
@@ -272,7 +282,7 @@ fn gap_terms_generic<A: Arith>(
     let n = vx.len();
     gemm::<A>(dx.as_mut_slice(), n, Init::Zero, vxx.as_slice(), n, f.as_slice(), n, n, n, 1, 1.0, false);
     let (mut vf, mut fvf) = (0.0, 0.0);
-    for ((v, &d), &fi) in vx.iter_mut().zip(dx.iter()).zip(f.iter()) {
+    for ((v, &d), &fi) in vx.as_mut_slice().iter_mut().zip(dx.as_slice()).zip(f.as_slice()) {
         *v += d;
         vf = A::madd(*v, fi, vf);
         fvf = A::madd(fi, d, fvf);

@@ -2,6 +2,38 @@
 
 use super::workspace::Workspace;
 use super::DdpSolver;
+use crate::kernels::{dispatch, gemm, Arith, Init};
+use ocp_core::{DMatrix, DVector};
+
+/// `u = ū − α·k − K·dx`.
+#[inline(always)]
+fn control_generic<A: Arith>(
+    u: &mut DVector<f64>,
+    us: &DVector<f64>,
+    kff: &DVector<f64>,
+    kfb: &DMatrix<f64>,
+    dx: &DVector<f64>,
+    alpha: f64,
+) {
+    let (nu, ndx) = (u.len(), dx.len());
+    let u = u.as_mut_slice();
+    for ((ui, &ui0), &ki) in u.iter_mut().zip(us.as_slice()).zip(kff.as_slice()) {
+        *ui = A::madd(-alpha, ki, ui0);
+    }
+    gemm::<A>(u, nu, Init::Acc, kfb.as_slice(), nu, dx.as_slice(), ndx, nu, ndx, 1, -1.0, false);
+}
+dispatch!(
+    control,
+    fn(
+        u: &mut DVector<f64>,
+        us: &DVector<f64>,
+        kff: &DVector<f64>,
+        kfb: &DMatrix<f64>,
+        dx: &DVector<f64>,
+        alpha: f64,
+    ) -> (),
+    control_generic
+);
 
 impl DdpSolver {
     /// Rolls out the trial `û_t = ū_t − α·k_t − K_t·(x̂_t ⊖ x̄_t)` (clamped into the bounds by
@@ -31,9 +63,7 @@ impl DdpSolver {
         for t in 0..t_end {
             state.diff(xs[t].as_slice(), xs_try[t].as_slice(), dx.as_mut_slice());
             let u = &mut us_try[t];
-            u.copy_from(&us[t]);
-            u.axpy(-alpha, &kff[t], 1.0);
-            u.gemv(-1.0, &kfb[t], dx, 1.0);
+            control(u, &us[t], &kff[t], &kfb[t], dx, alpha);
             if boxed {
                 if let Some(b) = problem.running_model(t).control_bounds() {
                     b.clamp(u.as_mut_slice());
