@@ -30,17 +30,17 @@ pub(crate) struct Improvement {
     pub max_shift: f64,
 }
 
-/// True when every entry is finite: `a − a` is 0 for finite `a` and NaN for ±∞ and NaN, summed
+/// True when every entry is finite: `0·a` is ±0 for finite `a` and NaN for ±∞ and NaN, summed
 /// over four lanes so that the test vectorises (no early exit: the vectors are short).
 fn finite(v: &[f64]) -> bool {
     let mut acc = [0.0f64; 4];
     let mut chunks = v.chunks_exact(4);
     for c in &mut chunks {
         for t in 0..4 {
-            acc[t] += c[t] - c[t];
+            acc[t] += 0.0 * c[t];
         }
     }
-    let tail = chunks.remainder().iter().fold(0.0, |s, a| s + (a - a));
+    let tail = chunks.remainder().iter().fold(0.0, |s, a| s + 0.0 * a);
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail == 0.0
 }
 
