@@ -541,7 +541,7 @@ pub(crate) fn solve_right_llt<A: Arith>(r: &mut [f64], l: &[f64], m: usize, n: u
 /// Runs `$body` (a generic function call with `$A: Arith`) through the AVX2 + FMA instantiation
 /// when available, the baseline one otherwise.
 macro_rules! dispatch {
-    ($name:ident, fn($($arg:ident: $ty:ty),*) -> $ret:ty, $generic:ident) => {
+    ($name:ident, fn($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty, $generic:ident) => {
         pub(crate) fn $name($($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             {
