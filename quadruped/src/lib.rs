@@ -1,11 +1,13 @@
 //! Solo-12 client of the `ocp` framework.
 //!
+//! - [`baseline`]: the convex-MPC QP of paper ref. \[13\] (clarabel, hard friction cone) against the linear DDP OCP.
 //! - [`centroidal`]: the centroidal OCP models of the four controllers (linear, non-linear, footstep, Δt).
 //! - [`cli`]: the subcommands of the `quadruped` binary.
 //! - [`mpc`]: the model predictive controller over the four OCPs.
 //! - [`robot`]: rigid-body model (kinematic tree, Solo-12 description), kinematics and dynamics.
 //! - [`sim`]: the [`sim::Simulator`] interface and the built-in point-foot physics simulator.
 
+pub mod baseline;
 pub mod centroidal;
 pub mod cli;
 pub mod mpc;
