@@ -125,3 +125,29 @@ fn box_qp_solves_a_small_problem_exactly() {
     let not_pd = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, 1.0]);
     assert!(qp.solve(&not_pd, &[0.1, 0.0], &[-1.0, -1.0], &[1.0, 1.0], &mut x, 100, 1e-12).is_err());
 }
+
+#[test]
+fn a_guess_outside_the_box_is_projected_and_the_bounded_optimum_reached() {
+    // The unconstrained optimum u = 0 of the LQR from x0 = 0 lies outside u ≥ 0.5 on node 0:
+    // the solver must move into the box (a cost increase) instead of rejecting every step.
+    use ocp_models::LqrModel;
+    use std::sync::Arc;
+    let free: Arc<dyn ActionModel> =
+        Arc::new(LqrModel::from_ab(DMatrix::identity(2, 2), DMatrix::identity(2, 1)).unwrap());
+    let bounded: Arc<dyn ActionModel> = Arc::new(
+        LqrModel::from_ab(DMatrix::identity(2, 2), DMatrix::identity(2, 1))
+            .unwrap()
+            .with_bounds(ControlBounds::new(DVector::from_element(1, 0.5), DVector::from_element(1, 0.8)).unwrap())
+            .unwrap(),
+    );
+    for kind in [SolverKind::BoxFddp, SolverKind::BoxDdp] {
+        let pb =
+            ShootingProblem::new(DVector::zeros(2), vec![bounded.clone(), free.clone(), free.clone()], free.clone())
+                .unwrap();
+        let mut s = DdpSolver::new(kind, pb);
+        let xs0 = vec![DVector::zeros(2); 4];
+        let status = s.solve(&xs0, &[], 50, true, None).unwrap();
+        assert_eq!(status, SolveStatus::Converged, "{kind:?}");
+        assert_eq!(s.us()[0][0], 0.5, "{kind:?}: the optimum is on the lower bound");
+    }
+}

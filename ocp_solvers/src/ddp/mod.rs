@@ -138,7 +138,9 @@ impl DdpSolver {
         self.ffeas
     }
 
-    fn set_candidate(&mut self, init_xs: &[DVector<f64>], init_us: &[DVector<f64>], is_feasible: bool) -> Result<()> {
+    /// Copies the guess into the solver's buffers (projected onto the control bounds by the box
+    /// variants) and returns whether it may still be treated as feasible.
+    fn set_candidate(&mut self, init_xs: &[DVector<f64>], init_us: &[DVector<f64>], is_feasible: bool) -> Result<bool> {
         let t = self.problem.horizon();
         if !init_us.is_empty() {
             self.problem.check_controls(init_us)?;
@@ -158,13 +160,27 @@ impl DdpSolver {
             }
         }
         self.w.fit(&self.problem);
+        let mut projected = false;
         for k in 0..t {
             if init_us.is_empty() {
                 self.w.us[k].fill(0.0);
             } else {
                 self.w.us[k].copy_from(&init_us[k]);
             }
+            // box variants start inside the box: project the guess onto the bounds
+            if self.kind.boxed() {
+                if let Some(b) = self.problem.running_model(k).control_bounds() {
+                    let u = &mut self.w.us[k];
+                    for i in 0..u.len() {
+                        let c = u[i].clamp(b.lb()[i], b.ub()[i]);
+                        projected |= c != u[i];
+                        u[i] = c;
+                    }
+                }
+            }
         }
+        // a projected guess is no longer the rollout the caller may have declared
+        let is_feasible = is_feasible && !projected;
         if init_xs.is_empty() {
             if is_feasible {
                 let Workspace { us, xs, .. } = &mut self.w;
@@ -178,7 +194,7 @@ impl DdpSolver {
                 x.copy_from(x_init);
             }
         }
-        Ok(())
+        Ok(is_feasible)
     }
 
     /// Gaps `f_0 = x0 ⊖ x_0`, `f_{t+1} = f(x_t, u_t) ⊖ x_{t+1}` from the current datas; zero when
@@ -323,12 +339,13 @@ impl Solver for DdpSolver {
                 return Err(OcpError::InvalidArgument(format!("init_reg must be finite and ≥ 0, got {r}")));
             }
         }
-        self.set_candidate(init_xs, init_us, is_feasible)?;
+        let is_feasible = self.set_candidate(init_xs, init_us, is_feasible)?;
         self.is_feasible = is_feasible;
         self.preg = init_reg.unwrap_or(self.options.reg_min);
         self.iter = 0;
         self.stop = f64::NAN;
         self.ffeas = if is_feasible { 0.0 } else { f64::NAN };
+        debug_assert!(self.w.us.iter().all(|u| u.iter().all(|a| a.is_finite())));
         let status = self.run(max_iter);
         let all_finite = self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.iter().all(|a| a.is_finite()));
         if !all_finite {
