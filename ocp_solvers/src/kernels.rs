@@ -413,7 +413,8 @@ pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
                 }
                 for q in 0..4 {
                     let p = d[q][q];
-                    if p <= 0.0 || !p.is_finite() {
+                    // rejects p ≤ 0, ±∞ and NaN with two compares (`is_finite` is integer code)
+                    if !(p > 0.0 && p < f64::INFINITY) {
                         return false;
                     }
                     let s = p.sqrt();

@@ -127,24 +127,27 @@ fn panel_gains<A: Arith, const C: usize>(
         // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
         // (constant trip counts and indices throughout: `y` must stay in registers)
         let mut y = [A::splat(0.0); C];
-        for i in 0..C {
-            if i >= nu {
-                break;
-            }
-            let qi = &q[(ndx + i) * nz..(ndx + i) * nz + ndx];
-            y[i] = if r + 4 <= ndx {
-                A::load(&qi[r..])
-            } else {
-                let mut b = [0.0; 4];
-                for (a, ba) in b.iter_mut().enumerate() {
-                    if r + a < ndx {
-                        *ba = qi[r + a];
-                    } else if r + a == ndx {
-                        *ba = nw.qv[ndx + i];
-                    }
+        if r + 4 <= ndx {
+            for i in 0..C {
+                if i < nu {
+                    y[i] = A::load(&q[(ndx + i) * nz + r..]);
                 }
-                A::load(&b)
-            };
+            }
+        } else {
+            for i in 0..C {
+                if i < nu {
+                    let qi = &q[(ndx + i) * nz..(ndx + i) * nz + ndx];
+                    let mut b = [0.0; 4];
+                    for (a, ba) in b.iter_mut().enumerate() {
+                        if r + a < ndx {
+                            *ba = qi[r + a];
+                        } else if r + a == ndx {
+                            *ba = nw.qv[ndx + i];
+                        }
+                    }
+                    y[i] = A::load(&b);
+                }
+            }
         }
         solve_panel::<A, C>(&mut y, l, &inv);
         for_each_const!(G in [0 4 8 12 16 20] {
