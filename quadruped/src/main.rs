@@ -47,6 +47,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// §IX-A: force RMSE between the linear DDP OCP (cone penalty) and the convex-MPC QP (hard
+    /// friction cone, clarabel) on the same horizon.
+    QpCompare {
+        /// Commanded forward velocity (m/s).
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+        vx: f64,
+        /// Print a JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
@@ -68,6 +78,20 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                         row.ocp, row.nodes, row.nx, row.solver, row.trials, row.mean_ms, row.min_ms, row.max_ms
                     );
                 }
+            }
+        }
+        Command::QpCompare { vx, json } => {
+            if !vx.is_finite() {
+                return Err(format!("--vx must be finite, got {vx}").into());
+            }
+            let c = quadruped::baseline::compare_with_ddp(vx)?;
+            if json {
+                println!("{}", serde_json::to_string(&c)?);
+            } else {
+                println!(
+                    "vx = {:.3} m/s, {} nodes: force RMSE DDP vs QP = {:.3e} N (max {:.3e} N), DDP iterations {}",
+                    c.vx, c.nodes, c.rmse_n, c.max_abs_n, c.ddp_iters
+                );
             }
         }
     }
