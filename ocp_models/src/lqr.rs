@@ -57,11 +57,18 @@ fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
-/// `y += M[r0 + i0 .. r0 + i0 + R, c0 .. c0 + x.len()] · x` for `R` rows at once, with two
-/// accumulator chains (even and odd columns) of `R` lanes kept in registers.
+/// Column pairs of `M` (leading dimension `ld`, starting at column `c0`) times `x`, rows
+/// `r0..r0 + R`, into two accumulator chains (even and odd columns).
 #[inline(always)]
-fn axpy_rows<const FMA: bool, const R: usize>(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
-    let (mut e, mut o) = ([0.0; R], [0.0; R]);
+fn sweep<const FMA: bool, const R: usize>(
+    m: &[f64],
+    ld: usize,
+    r0: usize,
+    c0: usize,
+    x: &[f64],
+    e: &mut [f64; R],
+    o: &mut [f64; R],
+) {
     let n = x.len();
     let cols = &m[c0 * ld..(c0 + n) * ld];
     // the column slices below are loop-invariant offsets into fixed-size chunks (checks hoisted)
@@ -78,34 +85,69 @@ fn axpy_rows<const FMA: bool, const R: usize>(m: &[f64], ld: usize, r0: usize, c
             e[t] = madd::<FMA>(ce[t], x[n - 1], e[t]);
         }
     }
-    for (t, yt) in y[..R].iter_mut().enumerate() {
-        *yt += e[t] + o[t];
-    }
 }
 
-/// `y += M[r0 .. r0 + y.len(), c0 .. c0 + x.len()] · x` for a column-major `m` with `ld` rows:
-/// blocks of 8 and 4 rows accumulated in registers over all columns (one pass over `M`, `y`
-/// read and written once), scalar rows last.
+/// `y += M[r0 .. r0 + y.len(), c0 ..]·x (+ M[r0 .., c1 ..]·x1)` for a column-major `m` with
+/// `ld` rows: blocks of 8 and 4 rows accumulated in registers over all columns of both segments
+/// (one pass over `M`, `y` read and written once), scalar rows last.
 #[inline(always)]
-fn axpy_columns<const FMA: bool>(m: &[f64], ld: usize, r0: usize, c0: usize, x: &[f64], y: &mut [f64]) {
+fn axpy_columns<const FMA: bool>(
+    m: &[f64],
+    ld: usize,
+    r0: usize,
+    (c0, x): (usize, &[f64]),
+    second: Option<(usize, &[f64])>,
+    y: &mut [f64],
+) {
+    #[inline(always)]
+    fn block<const FMA: bool, const R: usize>(
+        m: &[f64],
+        ld: usize,
+        r0: usize,
+        (c0, x): (usize, &[f64]),
+        second: Option<(usize, &[f64])>,
+        y: &mut [f64],
+    ) {
+        let (mut e, mut o) = ([0.0; R], [0.0; R]);
+        sweep::<FMA, R>(m, ld, r0, c0, x, &mut e, &mut o);
+        if let Some((c1, x1)) = second {
+            sweep::<FMA, R>(m, ld, r0, c1, x1, &mut e, &mut o);
+        }
+        for (t, yt) in y[..R].iter_mut().enumerate() {
+            *yt += e[t] + o[t];
+        }
+    }
     let rows = y.len();
     let mut i = 0;
     while i + 8 <= rows {
-        axpy_rows::<FMA, 8>(m, ld, r0 + i, c0, x, &mut y[i..]);
+        block::<FMA, 8>(m, ld, r0 + i, (c0, x), second, &mut y[i..]);
         i += 8;
     }
     if i + 4 <= rows {
-        axpy_rows::<FMA, 4>(m, ld, r0 + i, c0, x, &mut y[i..]);
+        block::<FMA, 4>(m, ld, r0 + i, (c0, x), second, &mut y[i..]);
         i += 4;
     }
     for (k, yk) in y.iter_mut().enumerate().skip(i) {
-        *yk += x.iter().enumerate().fold(0.0, |s, (j, &xj)| madd::<FMA>(m[(c0 + j) * ld + r0 + k], xj, s));
+        let mut s = x.iter().enumerate().fold(0.0, |s, (j, &xj)| madd::<FMA>(m[(c0 + j) * ld + r0 + k], xj, s));
+        if let Some((c1, x1)) = second {
+            s = x1.iter().enumerate().fold(s, |s, (j, &xj)| madd::<FMA>(m[(c1 + j) * ld + r0 + k], xj, s));
+        }
+        *yk += s;
     }
 }
 
+/// `a·b`, four interleaved chains.
 #[inline(always)]
 fn dot<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0, |s, (x, y)| madd::<FMA>(*x, *y, s))
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail = ca.remainder().iter().zip(cb.remainder()).fold(0.0, |s, (x, y)| madd::<FMA>(*x, *y, s));
+    for (x, y) in ca.zip(cb) {
+        for t in 0..4 {
+            acc[t] = madd::<FMA>(x[t], y[t], acc[t]);
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// True when the CPU has AVX2 and FMA (the feature test is cached by `std`).
@@ -256,17 +298,16 @@ impl LqrModel {
         let h = self.h.as_slice();
         let lx = data.lx.as_mut_slice();
         lx.copy_from_slice(self.qvec.as_slice());
-        axpy_columns::<FMA>(h, nz, 0, 0, x, lx);
         let Some(u) = u else {
+            axpy_columns::<FMA>(h, nz, 0, (0, x), None, lx);
             return 0.5 * (dot::<FMA>(lx, x) + dot::<FMA>(self.qvec.as_slice(), x));
         };
         let lu = data.lu.as_mut_slice();
         lu.copy_from_slice(self.rvec.as_slice());
-        axpy_columns::<FMA>(h, nz, nx, nx, u, lu);
-        if self.has_n {
-            axpy_columns::<FMA>(h, nz, 0, nx, u, lx);
-            axpy_columns::<FMA>(h, nz, nx, 0, x, lu);
-        }
+        // [Lx; Lu] = [q; r] + [[Q N]; [Nᵀ R]]·[x; u], without the N blocks when N = 0
+        let (nu_x, x_nu) = if self.has_n { (Some((nx, u)), Some((0, x))) } else { (None, None) };
+        axpy_columns::<FMA>(h, nz, 0, (0, x), nu_x, lx);
+        axpy_columns::<FMA>(h, nz, nx, (nx, u), x_nu, lu);
         0.5 * (dot::<FMA>(lx, x)
             + dot::<FMA>(self.qvec.as_slice(), x)
             + dot::<FMA>(lu, u)
@@ -279,8 +320,7 @@ impl LqrModel {
         let nx = self.nx();
         let xn = data.xnext.as_mut_slice();
         xn.copy_from_slice(self.f.as_slice());
-        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, 0, x, xn);
-        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, nx, u, xn);
+        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, (0, x), Some((nx, u)), xn);
         data.cost = self.cost_and_gradient::<FMA>(data, x, Some(u));
     }
 
