@@ -343,12 +343,24 @@ fn load4<A: Arith>(x: &[f64], o: usize, ld: usize) -> [A::R; 4] {
 #[inline(always)]
 pub(crate) fn transpose<A: Arith>(dst: &mut [f64], ldd: usize, src: &[f64], lds: usize, r: usize, c: usize) {
     let (r4, c4) = (r / 4 * 4, c / 4 * 4);
-    for j in (0..c4).step_by(4) {
-        for i in (0..r4).step_by(4) {
-            let t = A::transpose4(load4::<A>(src, j * lds + i, lds));
-            for (q, tq) in t.into_iter().enumerate() {
-                A::store(&mut dst[(i + q) * ldd + j..], tq);
-            }
+    for j4 in 0..c / 4 {
+        let j = 4 * j4;
+        // four source columns (rows 0..r4) and the destination rows j..j+4 of every column
+        let col = |q: usize| &src[(j + q) * lds..(j + q) * lds + r4];
+        let s = [col(0), col(1), col(2), col(3)];
+        for i4 in 0..r / 4 {
+            let i = 4 * i4;
+            let t = A::transpose4([
+                A::load(&s[0][i..i + 4]),
+                A::load(&s[1][i..i + 4]),
+                A::load(&s[2][i..i + 4]),
+                A::load(&s[3][i..i + 4]),
+            ]);
+            let d = &mut dst[i * ldd + j..(i + 3) * ldd + j + 4];
+            A::store(&mut d[..4], t[0]);
+            A::store(&mut d[ldd..ldd + 4], t[1]);
+            A::store(&mut d[2 * ldd..2 * ldd + 4], t[2]);
+            A::store(&mut d[3 * ldd..3 * ldd + 4], t[3]);
         }
     }
     for j in 0..c {
