@@ -11,6 +11,7 @@
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
+//! | proving hot paths allocation-free in tests | [`alloc_count`] |
 //!
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
 //! solvers view them as faer matrices without copying.
@@ -18,6 +19,7 @@
 #![deny(missing_docs)]
 
 pub mod action;
+pub mod alloc_count;
 pub mod check;
 #[doc(hidden)]
 pub mod doc_support;

@@ -1,35 +1,11 @@
 //! No heap allocation inside `solve` once the buffers exist (counting global allocator).
 mod common;
 use common::*;
+use ocp_core::alloc_count::allocations_in;
 use ocp_solvers::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.load(Ordering::SeqCst);
-    f();
-    ALLOCS.load(Ordering::SeqCst) - before
-}
+static GLOBAL: ocp_core::alloc_count::CountingAllocator = ocp_core::alloc_count::CountingAllocator;
 
 #[test]
 fn solve_does_not_allocate_after_the_first_call() {
@@ -37,7 +13,6 @@ fn solve_does_not_allocate_after_the_first_call() {
         std::hint::black_box(vec![1u8; 16]);
     });
     assert!(probe > 0, "the counting allocator must see allocations");
-    // One test function: the counter is global, so nothing else may run concurrently.
     let cases = [
         (SolverKind::Ddp, lqr_problem(12, 12, 16, 1)),
         (SolverKind::Fddp, lqr_problem(12, 12, 16, 2)),

@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 use quadruped::baseline::*;
 use quadruped::centroidal::{CentroidalDynamics, FrictionCone, Integration, LeverArm};
-use quadruped::mpc::{MpcSettings, OcpKind};
+use quadruped::mpc::{MpcSettings, OcpKind, Scenario};
 use quadruped::planning::{BaseVelocity, Gait};
 
 fn linear_settings() -> MpcSettings {
@@ -16,7 +16,7 @@ fn linear_settings() -> MpcSettings {
 
 /// Every stance force inside the hard cone to `tol`, swing forces exactly 0, and
 /// `x_{k+1} = f(x_k, u_k)` of the linear OCP's dynamics to `tol`.
-fn check_solution(qp: &ConvexMpcQp, sc: &BaselineScenario, sol: &QpSolution, tol: f64) {
+fn check_solution(qp: &ConvexMpcQp, sc: &Scenario, sol: &QpSolution, tol: f64) {
     let p = qp.params();
     let cone = FrictionCone { mu: p.mu, min_fz: p.min_fz, max_fz: p.max_fz, weight: 1.0 };
     assert_eq!(sol.force_plan.len(), qp.nodes());
@@ -54,7 +54,7 @@ fn check_solution(qp: &ConvexMpcQp, sc: &BaselineScenario, sol: &QpSolution, tol
 #[test]
 fn qp_solution_satisfies_the_hard_constraints_and_the_dynamics() {
     for (mu, vx) in [(0.9, 0.3), (0.9, 1.0), (0.03, 0.3)] {
-        let sc = BaselineScenario::paper(vx).unwrap();
+        let sc = Scenario::table_one(vx).unwrap();
         let mut s = linear_settings();
         s.params.mu = mu;
         let qp = ConvexMpcQp::from_settings(&s).unwrap();
@@ -68,7 +68,8 @@ fn qp_solution_satisfies_the_hard_constraints_and_the_dynamics() {
 #[test]
 fn standing_qp_and_ddp_agree() {
     let sc =
-        BaselineScenario::new(Gait::static_stand(0.32, 0.02).unwrap(), BaseVelocity::new(0.0, 0.0, 0.0), 16).unwrap();
+        Scenario::new(Gait::static_stand(0.32, 0.02).unwrap(), 16, 0.02, [0.0, 0.0], BaseVelocity::new(0.0, 0.0, 0.0))
+            .unwrap();
     let s = linear_settings();
     let c = compare_on(&sc, &s).unwrap();
     println!("standing: {}", serde_json::to_string(&c).unwrap());
@@ -104,7 +105,7 @@ fn paper_scenario_rmse_is_within_the_target() {
     let mut s = MpcSettings::new(OcpKind::Linear);
     assert_eq!(s.iterations, 3);
     s.iterations = 3;
-    let c3 = compare_on(&BaselineScenario::paper(0.3).unwrap(), &s).unwrap();
+    let c3 = compare_on(&Scenario::table_one(0.3).unwrap(), &s).unwrap();
     assert!((c3.rmse_n - c.rmse_n).abs() < 1e-9);
 }
 
@@ -126,7 +127,7 @@ fn rmse_over_commanded_speeds() {
 #[test]
 fn an_active_cone_separates_the_hard_constraints_from_the_penalty() {
     // μ = 0.03 makes the trot's tangential forces hit the pyramid
-    let sc = BaselineScenario::paper(0.3).unwrap();
+    let sc = Scenario::table_one(0.3).unwrap();
     let mut s = linear_settings();
     s.params.mu = 0.03;
     let c = compare_on(&sc, &s).unwrap();
@@ -145,7 +146,7 @@ fn an_active_cone_separates_the_hard_constraints_from_the_penalty() {
 #[test]
 fn invalid_inputs_give_typed_errors() {
     assert!(matches!(compare_with_ddp(f64::NAN), Err(QpError::Reference(_))));
-    let sc = BaselineScenario::paper(0.3).unwrap();
+    let sc = Scenario::table_one(0.3).unwrap();
     assert!(matches!(compare_on(&sc, &MpcSettings::new(OcpKind::NonLinear)), Err(QpError::InvalidInput(_))));
     let s = MpcSettings::new(OcpKind::Linear);
     assert!(matches!(ConvexMpcQp::new(s.params.clone(), s.weights.clone(), 0.02, 0), Err(QpError::InvalidInput(_))));
@@ -167,7 +168,7 @@ fn invalid_inputs_give_typed_errors() {
 fn qp_is_converged_well_below_the_measured_difference() {
     // the residual QP–DDP difference comes from the DDP (its Quu regularisation 1e-9 against the
     // force weight w_f² = 1e-4), not from clarabel's tolerance
-    let sc = BaselineScenario::paper(0.3).unwrap();
+    let sc = Scenario::table_one(0.3).unwrap();
     let s = linear_settings();
     let tight = ConvexMpcQp::from_settings(&s).unwrap().with_tolerance(1e-12).unwrap().solve(&sc.input()).unwrap();
     let default = ConvexMpcQp::from_settings(&s).unwrap().solve(&sc.input()).unwrap();

@@ -3,26 +3,12 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use nalgebra::Vector3;
 use quadruped::robot::solo12::{q0_standing, Q0_JOINTS};
 use quadruped::sim::{BaseWrench, BuiltinSimulator, SimConfig, SimError, Simulator, WrenchFrame};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: ocp_core::alloc_count::CountingAllocator = ocp_core::alloc_count::CountingAllocator;
 
 fn pd(sim: &BuiltinSimulator, tau: &mut [f64; 12]) {
     for j in 0..12 {
@@ -71,13 +57,13 @@ fn step_does_not_allocate() {
     let mut tau = [0.0; 12];
     pd(&sim, &mut tau);
     sim.step(&tau).unwrap();
-    let before = ALLOCS.load(Ordering::Relaxed);
-    for _ in 0..200 {
-        pd(&sim, &mut tau);
-        sim.step(&tau).unwrap();
-    }
-    let after = ALLOCS.load(Ordering::Relaxed);
-    assert_eq!(after - before, 0, "step allocated");
+    let n = ocp_core::alloc_count::allocations_in(|| {
+        for _ in 0..200 {
+            pd(&sim, &mut tau);
+            sim.step(&tau).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "step allocated");
 }
 
 #[test]

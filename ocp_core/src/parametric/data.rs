@@ -60,6 +60,16 @@ impl ParametricData {
             workspace: None,
         }
     }
+    /// Zeroes every cost derivative block (`Lx, Lp, Lu, Lxx, Lxp, Lxu, Lpp, Lpu, Luu`), for models
+    /// that accumulate several cost terms.
+    pub fn clear_cost_derivatives(&mut self) {
+        for v in [&mut self.lx, &mut self.lp, &mut self.lu] {
+            v.fill(0.0);
+        }
+        for m in [&mut self.lxx, &mut self.lxp, &mut self.lxu, &mut self.lpp, &mut self.lpu, &mut self.luu] {
+            m.fill(0.0);
+        }
+    }
     /// Attaches a model-specific workspace.
     pub fn with_workspace<W: Any + Send + Sync>(mut self, w: W) -> Self {
         self.workspace = Some(Box::new(w));

@@ -2,8 +2,8 @@
 
 use super::convex_mpc::{ConvexMpcQp, QpSolution, QpStatus};
 use super::error::QpError;
-use super::scenario::BaselineScenario;
 use crate::centroidal::FrictionCone;
+use crate::mpc::Scenario;
 use crate::mpc::{Mpc, MpcOutput, MpcSettings, OcpKind};
 use nalgebra::Vector3;
 use ocp_solvers::SolveStatus;
@@ -68,7 +68,7 @@ pub fn force_difference(a: &[[f64; 12]], b: &[[f64; 12]], contacts: &[[bool; 4]]
 }
 
 /// The paper's §IX-A comparison at forward command `vx` (m/s): scenario
-/// [`BaselineScenario::paper`] (trot `T = 0.32 s`, 16 nodes of `Δt = 0.02 s`, robot at the
+/// [`Scenario::table_one`] (trot `T = 0.32 s`, 16 nodes of `Δt = 0.02 s`, robot at the
 /// reference height moving at `vx`, feet under the shoulders, swing feet landing on the heuristic
 /// footholds), solved once by the linear DDP MPC (`Mpc` with `MpcSettings::new(OcpKind::Linear)`,
 /// cone penalty `k = 1`, cold start, run to convergence, at most [`DDP_MAX_ITERATIONS`]) and once by
@@ -90,7 +90,7 @@ pub fn force_difference(a: &[[f64; 12]], b: &[[f64; 12]], contacts: &[[bool; 4]]
 pub fn compare_with_ddp(vx: f64) -> Result<QpComparison, QpError> {
     let mut settings = MpcSettings::new(OcpKind::Linear);
     settings.iterations = DDP_MAX_ITERATIONS;
-    compare_on(&BaselineScenario::paper(vx)?, &settings)
+    compare_on(&Scenario::table_one(vx)?, &settings)
 }
 
 /// [`compare_with_ddp`] on any scenario and linear-OCP settings (`settings.iterations` is the DDP's
@@ -100,7 +100,7 @@ pub fn compare_with_ddp(vx: f64) -> Result<QpComparison, QpError> {
 /// [`QpError::InvalidInput`] unless `settings.kind` is [`OcpKind::Linear`] (the only OCP the QP
 /// reproduces) and the scenario has `settings.nodes + 1` references; as [`compare_with_ddp`]
 /// otherwise.
-pub fn compare_on(scenario: &BaselineScenario, settings: &MpcSettings) -> Result<QpComparison, QpError> {
+pub fn compare_on(scenario: &Scenario, settings: &MpcSettings) -> Result<QpComparison, QpError> {
     if settings.kind != OcpKind::Linear {
         return Err(QpError::InvalidInput("the QP baseline reproduces the linear OCP only".into()));
     }

@@ -7,7 +7,7 @@
 //! | typed errors | `error.rs` |
 //! | sparse QP assembly (`A_k, B_k, g_k` from [`crate::centroidal::CentroidalDynamics`]) | `qp_problem.rs` |
 //! | the QP controller ([`ConvexMpcQp`]) | `convex_mpc.rs` |
-//! | the paper's scenario ([`BaselineScenario`]) | `scenario.rs` |
+//! | the paper's figures (the scenario is [`crate::mpc::Scenario::table_one`]) | `scenario.rs` |
 //! | QP vs DDP force RMSE ([`compare_with_ddp`]) | `compare.rs` |
 
 mod compare;
@@ -19,4 +19,4 @@ mod scenario;
 pub use compare::{compare_on, compare_with_ddp, force_difference, QpComparison, DDP_MAX_ITERATIONS};
 pub use convex_mpc::{ConvexMpcQp, QpSolution, QpStatus};
 pub use error::QpError;
-pub use scenario::{BaselineScenario, PAPER_DT, PAPER_NODES, PAPER_PERIOD};
+pub use scenario::{PAPER_DT, PAPER_NODES, PAPER_PERIOD};

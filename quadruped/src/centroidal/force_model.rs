@@ -5,6 +5,7 @@ use super::cone::FrictionCone;
 use super::dynamics::{CentroidalDynamics, Integration, LeverArm, StepJacobians};
 use super::params::CentroidalParams;
 use super::shoulder::{ShoulderForm, ShoulderPenalty};
+use super::tracking::state_tracking;
 use nalgebra::Vector3;
 use ocp_core::{ParametricActionModel, ParametricData, StateManifold, VectorState};
 use serde::{Deserialize, Serialize};
@@ -191,24 +192,8 @@ impl ForceModel {
         let dti = self.layout.dt_index();
         let scale = if self.layout.dt { dt } else { 1.0 };
         let w = &self.weights;
-        let mut total = 0.0;
         // state tracking (× Δt)
-        let mut ls = 0.0;
-        for j in 0..12 {
-            let (w2, e) = (w.state[j] * w.state[j], x[j] - self.spec.x_ref[j]);
-            ls += 0.5 * w2 * e * e;
-            if let Some(d) = d.as_deref_mut() {
-                d.lx[j] += scale * w2 * e;
-                d.lxx[(j, j)] += scale * w2;
-                if let Some(i) = dti {
-                    d.lxp[(j, i)] += w2 * e;
-                }
-            }
-        }
-        total += scale * ls;
-        if let (Some(d), Some(i)) = (d.as_deref_mut(), dti) {
-            d.lp[i] += ls;
-        }
+        let mut total = state_tracking(&w.state, &self.spec.x_ref, x, scale, dti, d.as_deref_mut());
         if !self.spec.terminal {
             // force regularisation (× Δt)
             let w2 = w.force * w.force;
@@ -336,15 +321,7 @@ impl ParametricActionModel for ForceModel {
                 dt_col: self.layout.dt_index(),
             },
         );
-        d.lx.fill(0.0);
-        d.lp.fill(0.0);
-        d.lu.fill(0.0);
-        d.lxx.fill(0.0);
-        d.lxp.fill(0.0);
-        d.lxu.fill(0.0);
-        d.lpp.fill(0.0);
-        d.lpu.fill(0.0);
-        d.luu.fill(0.0);
+        d.clear_cost_derivatives();
         d.cost = self.cost(x, p, u, Some(d));
     }
 }

@@ -9,6 +9,7 @@
 //! | force node (cost, optional foothold and Δt parameters) | `force_model.rs` | all |
 //! | step and time nodes | `step_node.rs` | footstep, Δt |
 //! | flying-foot speed penalty (eqs. 11–12) | `speed.rs` | Δt |
+//! | state tracking (× Δt for the Δt OCP) | `tracking.rs` | all |
 //!
 //! The linear OCP is [`ForceModel`] with [`LeverArm::Reference`] and implicit integration; the
 //! non-linear OCP uses [`LeverArm::State`]; the footstep OCP adds the footholds as parameters
@@ -22,6 +23,7 @@ mod params;
 mod shoulder;
 mod speed;
 mod step_node;
+mod tracking;
 
 pub use cone::FrictionCone;
 pub use dynamics::{skew, CentroidalDynamics, Integration, LeverArm, StepJacobians};

@@ -3,36 +3,10 @@
 
 use super::force_model::ParamLayout;
 use super::speed::FootSpeedPenalty;
+use super::tracking::state_tracking;
 use ocp_core::{ControlBounds, DMatrix, DVector, ParameterUpdate, ParameterUpdateNode, ParametricCost, ParametricData};
 use ocp_core::{OcpError, StateManifold, VectorState};
 use std::sync::Arc;
-
-/// State tracking `½‖w_s ⊙ (x − x*)‖²` shared by the update nodes' costs.
-fn add_state_cost(w: &[f64; 12], x_ref: &[f64; 12], x: &[f64], d: Option<&mut ParametricData>) -> f64 {
-    let mut v = 0.0;
-    let mut d = d;
-    for j in 0..12 {
-        let (w2, e) = (w[j] * w[j], x[j] - x_ref[j]);
-        v += 0.5 * w2 * e * e;
-        if let Some(d) = d.as_deref_mut() {
-            d.lx[j] += w2 * e;
-            d.lxx[(j, j)] += w2;
-        }
-    }
-    v
-}
-
-fn zero_cost_blocks(d: &mut ParametricData) {
-    d.lx.fill(0.0);
-    d.lp.fill(0.0);
-    d.lu.fill(0.0);
-    d.lxx.fill(0.0);
-    d.lxp.fill(0.0);
-    d.lxu.fill(0.0);
-    d.lpp.fill(0.0);
-    d.lpu.fill(0.0);
-    d.luu.fill(0.0);
-}
 
 /// Cost of a step node, control `δ` = displacements `(δ_x, δ_y)` of the landing feet:
 ///
@@ -62,7 +36,7 @@ pub struct StepCost {
 
 impl StepCost {
     fn eval(&self, x: &[f64], p: &[f64], u: &[f64], mut d: Option<&mut ParametricData>) -> f64 {
-        let mut v = add_state_cost(&self.state_weights, &self.x_ref, x, d.as_deref_mut());
+        let mut v = state_tracking(&self.state_weights, &self.x_ref, x, 1.0, None, d.as_deref_mut());
         for i in 0..4 {
             for a in 0..2 {
                 let (w2, e) = (self.heuristic_weights[a].powi(2), p[2 * i + a] - self.heuristic[i][a]);
@@ -115,7 +89,7 @@ impl ParametricCost for StepCost {
         d.cost = self.eval(x, p, u, None);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        zero_cost_blocks(d);
+        d.clear_cost_derivatives();
         d.cost = self.eval(x, p, u, Some(d));
     }
 }
@@ -136,13 +110,14 @@ pub struct TimeCost {
 
 impl ParametricCost for TimeCost {
     fn calc(&self, d: &mut ParametricData, x: &[f64], _p: &[f64], u: &[f64]) {
-        d.cost = add_state_cost(&self.state_weights, &self.x_ref, x, None)
+        d.cost = state_tracking(&self.state_weights, &self.x_ref, x, 1.0, None, None)
             + 0.5 * self.dt_weight.powi(2) * (u[0] - self.dt_ref).powi(2);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], _p: &[f64], u: &[f64]) {
-        zero_cost_blocks(d);
+        d.clear_cost_derivatives();
         let w2 = self.dt_weight.powi(2);
-        d.cost = add_state_cost(&self.state_weights, &self.x_ref, x, Some(d)) + 0.5 * w2 * (u[0] - self.dt_ref).powi(2);
+        d.cost = state_tracking(&self.state_weights, &self.x_ref, x, 1.0, None, Some(d))
+            + 0.5 * w2 * (u[0] - self.dt_ref).powi(2);
         d.lu[0] = w2 * (u[0] - self.dt_ref);
         d.luu[(0, 0)] = w2;
     }

@@ -26,6 +26,8 @@ pub enum ScenarioError {
 /// Everything an [`MpcInput`] borrows.
 #[derive(Debug, Clone)]
 pub struct Scenario {
+    /// The commanded base velocity.
+    pub command: BaseVelocity,
     /// Contact timeline.
     pub gait: Gait,
     /// Reference states `0 ..= n`.
@@ -68,7 +70,7 @@ impl Scenario {
         };
         let plan = planner.plan(&gait, &input)?;
         let targets = super::targets::targets_from_plan(&plan, n, &NOMINAL_FEET);
-        Ok(Self { gait, references: refs.states().to_vec(), targets, state, feet: NOMINAL_FEET })
+        Ok(Self { command, gait, references: refs.states().to_vec(), targets, state, feet: NOMINAL_FEET })
     }
     /// The paper's Table I setup: trot of period 0.32 s on 16 nodes of 0.02 s at `vx`.
     pub fn table_one(vx: f64) -> Result<Self, ScenarioError> {
