@@ -31,7 +31,16 @@ struct CartWorkspace {
 
 impl Cart {
     pub fn new(target: f64) -> Self {
-        Self { state: Arc::new(VectorState::new(2)), dt: 0.05, mass: 2.0, drag: 0.5, target, q: 10.0, r: 0.01, bounds: None }
+        Self {
+            state: Arc::new(VectorState::new(2)),
+            dt: 0.05,
+            mass: 2.0,
+            drag: 0.5,
+            target,
+            q: 10.0,
+            r: 0.01,
+            bounds: None,
+        }
     }
 }
 
