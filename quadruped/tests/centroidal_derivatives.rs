@@ -264,3 +264,28 @@ fn params_load_from_json_and_reject_bad_values() {
     .unwrap();
     assert!(e.to_string().contains("infeasible control bounds"), "{e}");
 }
+
+#[test]
+fn updating_a_force_node_in_place_equals_building_it_anew() {
+    let params = CentroidalParams::default();
+    let mut r = rng(5);
+    let weights = ForceWeights::default();
+    let layout = ParamLayout { feet: true, dt: false };
+    let first = random_spec(&mut r, &params, false);
+    let second = random_spec(&mut r, &params, false);
+    let updated = ForceModel::new(&params, &weights, layout, LeverArm::State, Integration::Explicit, first);
+    updated.update(second.clone());
+    let fresh = ForceModel::new(&params, &weights, layout, LeverArm::State, Integration::Explicit, second.clone());
+    assert_eq!(updated.spec(), second);
+    let (a, b) = (HoldNode::new(Arc::new(updated)), HoldNode::new(Arc::new(fresh)));
+    let (y, u) = random_point(&mut r, &second, layout);
+    let (mut da, mut db) = (a.create_data(), b.create_data());
+    for (m, d) in [(&a, &mut da), (&b, &mut db)] {
+        m.calc(d, &y, &u);
+        m.calc_diff(d, &y, &u);
+    }
+    assert_eq!(da.cost, db.cost);
+    assert_eq!(da.xnext, db.xnext);
+    assert_eq!(da.fx, db.fx);
+    assert_eq!(da.lxx, db.lxx);
+}

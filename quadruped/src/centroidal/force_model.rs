@@ -9,7 +9,7 @@ use super::tracking::state_tracking;
 use nalgebra::Vector3;
 use ocp_core::{ParametricActionModel, ParametricData, StateManifold, VectorState};
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
+use std::sync::{Arc, PoisonError, RwLock};
 
 /// Weights of the force-node cost (the original code's convention: residual weights `w`, cost
 /// `½‖w ⊙ r‖²`, i.e. quadratic coefficient `½w²`).
@@ -113,22 +113,29 @@ pub struct ForceNodeSpec {
 /// [`ocp_core::HoldNode`] to get an action model on `ℝ¹² × ℝ^np`.
 pub struct ForceModel {
     state: Arc<dyn StateManifold>,
-    dynamics: CentroidalDynamics,
+    params: CentroidalParams,
     weights: ForceWeights,
     layout: ParamLayout,
-    spec: ForceNodeSpec,
+    lever: LeverArm,
+    scheme: Integration,
     cone: FrictionCone,
     shoulder: ShoulderPenalty,
     shoulders: [[f64; 2]; 4],
+    node: RwLock<NodeState>,
+}
+
+/// What changes from cycle to cycle: updated in place by [`ForceModel::update`] (an MPC shifts its
+/// horizon without rebuilding models).
+struct NodeState {
+    spec: ForceNodeSpec,
+    dynamics: CentroidalDynamics,
     u_ref: [f64; 12],
 }
 
-impl ForceModel {
-    /// A force node (parameters are validated by [`CentroidalParams::validate`]).
-    pub fn new(
+impl NodeState {
+    fn new(
         params: &CentroidalParams,
         weights: &ForceWeights,
-        layout: ParamLayout,
         lever: LeverArm,
         scheme: Integration,
         spec: ForceNodeSpec,
@@ -144,9 +151,23 @@ impl ForceModel {
                 }
             }
         }
+        Self { spec, dynamics, u_ref }
+    }
+}
+
+impl ForceModel {
+    /// A force node (parameters are validated by [`CentroidalParams::validate`]).
+    pub fn new(
+        params: &CentroidalParams,
+        weights: &ForceWeights,
+        layout: ParamLayout,
+        lever: LeverArm,
+        scheme: Integration,
+        spec: ForceNodeSpec,
+    ) -> Self {
         Self {
             state: Arc::new(VectorState::new(12)),
-            dynamics,
+            node: RwLock::new(NodeState::new(params, weights, lever, scheme, spec)),
             cone: FrictionCone {
                 mu: params.mu,
                 min_fz: params.min_fz,
@@ -155,51 +176,61 @@ impl ForceModel {
             },
             shoulder: ShoulderPenalty { weight: weights.shoulder, d_lim: weights.d_lim, form: weights.shoulder_form },
             shoulders: params.shoulders,
+            params: params.clone(),
             weights: weights.clone(),
             layout,
-            spec,
-            u_ref,
+            lever,
+            scheme,
         }
     }
+    /// Replaces the node's description in place (contacts, reference, contact points,
+    /// heuristic, Δt): no allocation, safe while solvers hold the model.
+    pub fn update(&self, spec: ForceNodeSpec) {
+        let fresh = NodeState::new(&self.params, &self.weights, self.lever, self.scheme, spec);
+        *self.node.write().unwrap_or_else(PoisonError::into_inner) = fresh;
+    }
+    fn read(&self) -> std::sync::RwLockReadGuard<'_, NodeState> {
+        self.node.read().unwrap_or_else(PoisonError::into_inner)
+    }
     /// The node's description.
-    pub fn spec(&self) -> &ForceNodeSpec {
-        &self.spec
+    pub fn spec(&self) -> ForceNodeSpec {
+        self.read().spec.clone()
     }
     /// The reference forces `u_ref`.
-    pub fn u_ref(&self) -> &[f64; 12] {
-        &self.u_ref
+    pub fn u_ref(&self) -> [f64; 12] {
+        self.read().u_ref
     }
     /// The friction cone of this node.
     pub fn cone(&self) -> &FrictionCone {
         &self.cone
     }
 
-    fn feet(&self, p: &[f64]) -> [[f64; 2]; 4] {
+    fn feet(&self, st: &NodeState, p: &[f64]) -> [[f64; 2]; 4] {
         if self.layout.feet {
             [[p[0], p[1]], [p[2], p[3]], [p[4], p[5]], [p[6], p[7]]]
         } else {
-            self.spec.feet
+            st.spec.feet
         }
     }
-    fn dt(&self, p: &[f64]) -> f64 {
-        self.layout.dt_index().map(|i| p[i]).unwrap_or(self.spec.dt)
+    fn dt(&self, st: &NodeState, p: &[f64]) -> f64 {
+        self.layout.dt_index().map(|i| p[i]).unwrap_or(st.spec.dt)
     }
 
     /// Cost, and with `d` given, all cost derivatives (accumulated into zeroed blocks).
-    fn cost(&self, x: &[f64], p: &[f64], u: &[f64], mut d: Option<&mut ParametricData>) -> f64 {
-        let feet = self.feet(p);
-        let dt = self.dt(p);
+    fn cost(&self, st: &NodeState, x: &[f64], p: &[f64], u: &[f64], mut d: Option<&mut ParametricData>) -> f64 {
+        let feet = self.feet(st, p);
+        let dt = self.dt(st, p);
         let dti = self.layout.dt_index();
         let scale = if self.layout.dt { dt } else { 1.0 };
         let w = &self.weights;
         // state tracking (× Δt)
-        let mut total = state_tracking(&w.state, &self.spec.x_ref, x, scale, dti, d.as_deref_mut());
-        if !self.spec.terminal {
+        let mut total = state_tracking(&w.state, &st.spec.x_ref, x, scale, dti, d.as_deref_mut());
+        if !st.spec.terminal {
             // force regularisation (× Δt)
             let w2 = w.force * w.force;
             let mut lf = 0.0;
             for j in 0..12 {
-                let e = u[j] - self.u_ref[j];
+                let e = u[j] - st.u_ref[j];
                 lf += 0.5 * w2 * e * e;
                 if let Some(d) = d.as_deref_mut() {
                     d.lu[j] += scale * w2 * e;
@@ -216,7 +247,7 @@ impl ForceModel {
             // friction cone on stance feet
             if self.cone.weight > 0.0 {
                 for i in 0..4 {
-                    if !self.spec.contacts[i] {
+                    if !st.spec.contacts[i] {
                         continue;
                     }
                     let f = Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
@@ -238,7 +269,7 @@ impl ForceModel {
             let pos = Vector3::new(x[0], x[1], x[2]);
             let rpy = Vector3::new(x[3], x[4], x[5]);
             for i in 0..4 {
-                if !self.spec.contacts[i] {
+                if !st.spec.contacts[i] {
                     continue;
                 }
                 let (v, g, h) = self.shoulder.eval(&pos, &rpy, self.shoulders[i], feet[i]);
@@ -266,11 +297,11 @@ impl ForceModel {
         // heuristic footholds on stance feet
         if self.layout.feet {
             for i in 0..4 {
-                if !self.spec.contacts[i] {
+                if !st.spec.contacts[i] {
                     continue;
                 }
                 for a in 0..2 {
-                    let (w2, e) = (w.heuristic[a] * w.heuristic[a], p[2 * i + a] - self.spec.heuristic[i][a]);
+                    let (w2, e) = (w.heuristic[a] * w.heuristic[a], p[2 * i + a] - st.spec.heuristic[i][a]);
                     total += 0.5 * w2 * e * e;
                     if let Some(d) = d.as_deref_mut() {
                         d.lp[2 * i + a] += w2 * e;
@@ -300,18 +331,20 @@ impl ParametricActionModel for ForceModel {
         ParametricData::new(12, 12, self.layout.np(), 12)
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let feet = self.feet(p);
-        self.dynamics.step(x, &feet, self.dt(p), u, d.xnext.as_mut_slice());
-        d.cost = self.cost(x, p, u, None);
+        let st = self.read();
+        let feet = self.feet(&st, p);
+        st.dynamics.step(x, &feet, self.dt(&st, p), u, d.xnext.as_mut_slice());
+        d.cost = self.cost(&st, x, p, u, None);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let feet = self.feet(p);
+        let st = self.read();
+        let feet = self.feet(&st, p);
         let np = self.layout.np();
         let ParametricData { fx, fu, fp, .. } = d;
-        self.dynamics.jacobians(
+        st.dynamics.jacobians(
             x,
             &feet,
-            self.dt(p),
+            self.dt(&st, p),
             u,
             StepJacobians {
                 fx,
@@ -322,6 +355,6 @@ impl ParametricActionModel for ForceModel {
             },
         );
         d.clear_cost_derivatives();
-        d.cost = self.cost(x, p, u, Some(d));
+        d.cost = self.cost(&st, x, p, u, Some(d));
     }
 }
