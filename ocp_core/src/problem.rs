@@ -347,6 +347,39 @@ impl ShootingProblem {
         Ok(old)
     }
 
+    /// Removes running node 0 and returns it (its datas can be recycled); the horizon shrinks by
+    /// one. Counts as a shift ([`Self::shifts`]). The last running node cannot be removed.
+    pub fn pop_front_node(&mut self) -> Result<Node> {
+        if self.nodes.len() <= 1 {
+            return Err(OcpError::EmptyHorizon);
+        }
+        let node = self.nodes.pop_front().expect("checked above");
+        self.shifts += 1;
+        Ok(node)
+    }
+    /// Appends a running node prepared beforehand ([`Node::new`]); the horizon grows by one.
+    pub fn push_back_node(&mut self, node: Node) -> Result<()> {
+        validate_model(node.model.as_ref(), Location::Node(self.horizon()), self.nx, self.ndx)?;
+        self.nodes.push_back(node);
+        Ok(())
+    }
+    /// Removes the last running node and returns it. The last running node cannot be removed.
+    pub fn pop_back_node(&mut self) -> Result<Node> {
+        if self.nodes.len() <= 1 {
+            return Err(OcpError::EmptyHorizon);
+        }
+        Ok(self.nodes.pop_back().expect("checked above"))
+    }
+    /// Swaps running node `k` with a node prepared beforehand and returns the old one (O(1), no
+    /// allocation: the MPC way of replacing a node's model while recycling datas).
+    pub fn swap_node(&mut self, k: usize, node: Node) -> Result<Node> {
+        if k >= self.horizon() {
+            return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
+        }
+        validate_model(node.model.as_ref(), Location::Node(k), self.nx, self.ndx)?;
+        Ok(std::mem::replace(&mut self.nodes[k], node))
+    }
+
     /// Validates a single point against node `k` (sizes, finiteness).
     pub fn check_node_point(&self, k: usize, x: &[f64], u: &[f64]) -> Result<()> {
         if k >= self.horizon() {
