@@ -34,7 +34,7 @@ pub use check::{check_action_model, check_state, check_terminal_model, BlockRepo
 pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{
-    HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData,
+    HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData, SharedCost,
 };
 pub use problem::{Node, ShootingProblem};
 pub use state::{ProductState, StateManifold, VectorState};

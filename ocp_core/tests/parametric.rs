@@ -139,3 +139,18 @@ fn problem_mixes_plain_hold_and_update_nodes_of_different_nu() {
     assert_eq!(pb.running_data(2).fu.shape(), (4, 2));
     assert_eq!(pb.running_data(5).fu.shape(), (4, 3));
 }
+
+#[test]
+fn shared_cost_updates_in_place_and_stays_fd_correct() {
+    let cost = Arc::new(SharedCost::new(UpdateCost { w: 1.0 }));
+    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap().with_cost(cost.clone());
+    let (y, u) = ([0.1, 0.2, 0.3, 0.4], [0.5]);
+    let mut d = node.create_data();
+    node.calc(&mut d, &y, &u);
+    let before = d.cost;
+    cost.update(|c| c.w = 4.0);
+    assert_eq!(cost.with(|c| c.w), 4.0);
+    node.calc(&mut d, &y, &u);
+    assert!((d.cost - before - 0.5 * 3.0 * 0.25).abs() < 1e-15);
+    check_action_model(&node, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+}

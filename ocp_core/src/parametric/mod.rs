@@ -11,10 +11,12 @@
 
 mod data;
 mod hold;
+mod shared;
 mod update;
 
 pub use data::ParametricData;
 pub use hold::HoldNode;
+pub use shared::SharedCost;
 pub use update::{ParameterUpdate, ParameterUpdateNode};
 
 use crate::action::ControlBounds;
