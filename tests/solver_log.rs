@@ -1,7 +1,10 @@
 //! Regression test on convergence behaviour: the FDDP log of a fixed problem (the unicycle from
-//! a fixed infeasible start) must match the committed `tests/logs/unicycle_fddp.log` line by line.
-//! After an intended change, regenerate it with `OCP_BLESS=1 cargo test --test solver_log` and
-//! review the diff.
+//! a fixed infeasible start) must match the committed `tests/logs/unicycle_fddp.log`: the same
+//! iterations and status, and the same printed cost, regularisation, step and feasibility columns.
+//! The derived columns (stop, |grad|, dV-exp, dV) may differ by one unit in their last printed
+//! digit (a relative 2e-3): at 1e-10 they are round-off, which changes with the order of floating
+//! additions (FMA kernels). After an intended change, regenerate with
+//! `OCP_BLESS=1 cargo test --test solver_log` and review the diff.
 
 use ocp::core::{ActionModel, DVector, ShootingProblem};
 use ocp::models::Unicycle;
@@ -31,5 +34,20 @@ fn fddp_log_matches_the_committed_one() {
         return;
     }
     let expected = std::fs::read_to_string(&path).expect("tests/logs/unicycle_fddp.log is committed");
-    assert_eq!(log, expected, "the solver log drifted; if intended, rerun with OCP_BLESS=1 and commit the diff");
+    let (got, want): (Vec<&str>, Vec<&str>) = (log.lines().collect(), expected.lines().collect());
+    assert_eq!(got.len(), want.len(), "iteration count drifted:\n{log}\nexpected:\n{expected}");
+    assert_eq!(got.last(), want.last(), "status drifted");
+    for (g, w) in got.iter().zip(&want).skip(1).take(got.len() - 2) {
+        let (gc, wc): (Vec<&str>, Vec<&str>) = (g.split_whitespace().collect(), w.split_whitespace().collect());
+        assert_eq!(gc.len(), 9, "{g}");
+        // exact: iter, cost, preg, step, ||ffeas||
+        for c in [0, 1, 4, 5, 6] {
+            assert_eq!(gc[c], wc[c], "column {c} drifted:\n  got  {g}\n  want {w}");
+        }
+        // last printed digit: stop, |grad|, dV-exp, dV
+        for c in [2, 3, 7, 8] {
+            let (a, b): (f64, f64) = (gc[c].parse().unwrap(), wc[c].parse().unwrap());
+            assert!((a - b).abs() <= 2e-3 * b.abs(), "column {c} drifted:\n  got  {g}\n  want {w}");
+        }
+    }
 }
