@@ -6,6 +6,7 @@
 //! - [`mpc`]: the model predictive controller over the four OCPs.
 //! - [`robot`]: rigid-body model (kinematic tree, Solo-12 description), kinematics and dynamics.
 //! - [`sim`]: the [`sim::Simulator`] interface and the built-in point-foot physics simulator.
+//! - [`wbc`]: the 1 kHz whole-body controller (swing trajectories, inverse-dynamics QP, joint PD).
 
 pub mod baseline;
 pub mod centroidal;
@@ -14,3 +15,4 @@ pub mod mpc;
 pub mod planning;
 pub mod robot;
 pub mod sim;
+pub mod wbc;

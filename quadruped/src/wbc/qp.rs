@@ -1,0 +1,381 @@
+//! The inverse-dynamics QP of the whole-body controller (TSID's `InverseDynamicsFormulationAccForce`,
+//! all tasks at one priority level).
+//!
+//! Decision variables `x = [v̇ (nv); f₁ … f_nc (3 each)]`: generalised accelerations and the world-frame
+//! contact forces of the `nc` stance feet. Equalities:
+//! - floating-base dynamics, the six unactuated rows: `M_b v̇ + h_b = J_{c,b}ᵀ f` (`M_b = M[0..6, :]`,
+//!   `J_{c,b}` the base columns of the stacked contact Jacobian `J_c`);
+//! - stance feet: `J_{c,i} v̇ = a*_i`, with `a*_i = −J̇_i v + (PD on the contact point)`.
+//!
+//! Costs `Σ_k w_k‖A_k x − b_k‖² + ε‖x‖²` (acceleration tasks, force tracking `w_f‖f_i − f_i^ref‖²`).
+//! Inequalities per stance foot (normal `+z`): `f_min ≤ f_z ≤ f_max`, `|f_x|, |f_y| ≤ μ' f_z`
+//! (pyramid, `μ' = μ/√2` when inscribed in the cone).
+//!
+//! Solution: the `6 + 3nc` equalities are eliminated with the null space of [`NullSpace`]
+//! (`x = x_p + N z`, always `nv − 6 = 12` free variables for Solo-12), leaving
+//! `min ½zᵀHz + gᵀz s.t. C_z z ≥ d_z` (the cost halved) with `H = WᵀW + εI`, `W = A N` (rows
+//! scaled by `√w`), `g = Wᵀ(A x_p − b) + ε Nᵀx_p` (`NᵀN = I`, so `ε‖x‖²` stays `ε‖z‖²` + linear), solved by [`DenseQp`]. Torques of the actuated joints from the
+//! remaining dynamics rows: `τ = M_a v̇ + h_a − J_{c,a}ᵀ f`.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::dense_qp::{DenseQp, QpReport};
+use super::error::{check_slice, WbcError};
+use super::nullspace::NullSpace;
+
+/// Most stance feet supported.
+pub const MAX_CONTACTS: usize = 4;
+/// Most weighted task rows (accelerations and forces) per solve.
+pub const MAX_TASK_ROWS: usize = 64;
+const ROWS_PER_CONTACT: usize = 6;
+
+/// Normal-force bounds and friction pyramid of a stance foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceLimits {
+    /// Friction coefficient μ (original 0.9).
+    pub mu: f64,
+    /// Minimum normal force (N) (original 1).
+    pub f_min: f64,
+    /// Maximum normal force (N) (original 25).
+    pub f_max: f64,
+    /// Use the pyramid inscribed in the cone (`μ' = μ/√2`, as TSID's `ContactPoint`) instead of the
+    /// circumscribed one (`μ' = μ`).
+    pub inscribed: bool,
+}
+
+impl Default for ForceLimits {
+    fn default() -> Self {
+        Self { mu: 0.9, f_min: 1.0, f_max: 25.0, inscribed: true }
+    }
+}
+
+impl ForceLimits {
+    /// Checks `μ ≥ 0`, `0 ≤ f_min ≤ f_max`, all finite.
+    pub fn validate(&self) -> Result<(), WbcError> {
+        let ok = self.mu.is_finite()
+            && self.mu >= 0.0
+            && self.f_min.is_finite()
+            && self.f_max.is_finite()
+            && 0.0 <= self.f_min
+            && self.f_min <= self.f_max;
+        if !ok {
+            return Err(WbcError::InvalidParameter(format!("bad force limits {self:?}")));
+        }
+        Ok(())
+    }
+}
+
+/// The QP builder and solver; buffers for a model with `nv` velocities and up to [`MAX_CONTACTS`]
+/// contacts, so that a solve does not allocate.
+#[derive(Clone, Debug)]
+pub struct InverseDynamicsQp {
+    nv: usize,
+    nc: usize,
+    nx: usize,
+    /// Regularisation `ε` of all decision variables (default 1e-6).
+    pub regularization: f64,
+    mass: DMatrix<f64>,
+    nle: DVector<f64>,
+    jc: DMatrix<f64>,
+    contact_acc: [Vector3<f64>; MAX_CONTACTS],
+    limits: [ForceLimits; MAX_CONTACTS],
+    contact_set: [bool; MAX_CONTACTS],
+    rows: Vec<f64>,
+    rhs: Vec<f64>,
+    n_rows: usize,
+    eq_rhs: Vec<f64>,
+    ns: NullSpace,
+    w: Vec<f64>,
+    rho: Vec<f64>,
+    h: Vec<f64>,
+    g: Vec<f64>,
+    cz: Vec<f64>,
+    dz: Vec<f64>,
+    solver: DenseQp,
+    x: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+impl InverseDynamicsQp {
+    /// Allocates all buffers for a floating-base model with `nv > 6` velocities.
+    pub fn new(nv: usize) -> Result<Self, WbcError> {
+        if nv <= 6 {
+            return Err(WbcError::InvalidParameter(format!("floating-base model needs nv > 6, got {nv}")));
+        }
+        let nx_max = nv + 3 * MAX_CONTACTS;
+        let nz = nv - 6;
+        let m_max = ROWS_PER_CONTACT * MAX_CONTACTS;
+        Ok(Self {
+            nv,
+            nc: 0,
+            nx: nv,
+            regularization: 1e-6,
+            mass: DMatrix::zeros(nv, nv),
+            nle: DVector::zeros(nv),
+            jc: DMatrix::zeros(3 * MAX_CONTACTS, nv),
+            contact_acc: [Vector3::zeros(); MAX_CONTACTS],
+            limits: [ForceLimits::default(); MAX_CONTACTS],
+            contact_set: [false; MAX_CONTACTS],
+            rows: vec![0.0; MAX_TASK_ROWS * nx_max],
+            rhs: vec![0.0; MAX_TASK_ROWS],
+            n_rows: 0,
+            eq_rhs: vec![0.0; 6 + 3 * MAX_CONTACTS],
+            ns: NullSpace::new(nx_max, 6 + 3 * MAX_CONTACTS),
+            w: vec![0.0; MAX_TASK_ROWS * nz],
+            rho: vec![0.0; MAX_TASK_ROWS],
+            h: vec![0.0; nz * nz],
+            g: vec![0.0; nz],
+            cz: vec![0.0; m_max * nz],
+            dz: vec![0.0; m_max],
+            solver: DenseQp::new(nz, m_max),
+            x: vec![0.0; nx_max],
+            tau: vec![0.0; nv - 6],
+        })
+    }
+
+    /// Starts a new problem with the mass matrix `M` (`nv × nv`), the nonlinear effects `h` and `nc`
+    /// stance feet (each to be set with [`Self::set_contact`]); clears the tasks.
+    pub fn begin(&mut self, mass: &DMatrix<f64>, nle: &DVector<f64>, nc: usize) -> Result<(), WbcError> {
+        let nv = self.nv;
+        if mass.nrows() != nv || mass.ncols() != nv {
+            return Err(WbcError::WrongSize { what: "mass matrix (nv x nv)", expected: nv * nv, got: mass.len() });
+        }
+        if nc > MAX_CONTACTS {
+            return Err(WbcError::WrongSize { what: "stance feet", expected: MAX_CONTACTS, got: nc });
+        }
+        check_slice("mass matrix", mass.as_slice(), nv * nv)?;
+        check_slice("nonlinear effects", nle.as_slice(), nv)?;
+        self.mass.copy_from(mass);
+        self.nle.copy_from(nle);
+        self.nc = nc;
+        self.nx = nv + 3 * nc;
+        self.n_rows = 0;
+        self.contact_set = [false; MAX_CONTACTS];
+        Ok(())
+    }
+
+    /// Stance foot `slot < nc`: its point Jacobian (`3 × nv`, world axes), the required contact-point
+    /// acceleration `J v̇ = acceleration` (i.e. `a* − J̇v`), the force reference with weight
+    /// `force_weight` (`w_f‖f − f^ref‖²`), and its force limits.
+    pub fn set_contact(
+        &mut self,
+        slot: usize,
+        jacobian: &DMatrix<f64>,
+        acceleration: Vector3<f64>,
+        force_ref: Vector3<f64>,
+        force_weight: f64,
+        limits: ForceLimits,
+    ) -> Result<(), WbcError> {
+        if slot >= self.nc {
+            return Err(WbcError::WrongSize { what: "contact slot", expected: self.nc, got: slot });
+        }
+        if jacobian.nrows() != 3 || jacobian.ncols() != self.nv {
+            return Err(WbcError::WrongSize {
+                what: "contact jacobian (3 x nv)",
+                expected: 3 * self.nv,
+                got: jacobian.len(),
+            });
+        }
+        check_slice("contact jacobian", jacobian.as_slice(), 3 * self.nv)?;
+        check_slice("contact acceleration", acceleration.as_slice(), 3)?;
+        check_slice("force reference", force_ref.as_slice(), 3)?;
+        limits.validate()?;
+        for r in 0..3 {
+            for c in 0..self.nv {
+                self.jc[(3 * slot + r, c)] = jacobian[(r, c)];
+            }
+        }
+        self.contact_acc[slot] = acceleration;
+        self.limits[slot] = limits;
+        self.contact_set[slot] = true;
+        if force_weight > 0.0 {
+            let (sw, o) = (force_weight.sqrt(), self.nv + 3 * slot);
+            for k in 0..3 {
+                let row = self.push_row(force_weight, force_ref[k])?;
+                row[o + k] = sw;
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends a zeroed row (length `nx`) with right-hand side `√w·rhs`; the caller writes its
+    /// coefficients times `√w`.
+    fn push_row(&mut self, weight: f64, rhs: f64) -> Result<&mut [f64], WbcError> {
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(WbcError::InvalidParameter(format!("task weight must be finite and >= 0, got {weight}")));
+        }
+        if !rhs.is_finite() {
+            return Err(WbcError::NonFinite { what: "task rhs", index: self.n_rows });
+        }
+        if self.n_rows >= MAX_TASK_ROWS {
+            return Err(WbcError::WrongSize { what: "task rows", expected: MAX_TASK_ROWS, got: self.n_rows + 1 });
+        }
+        let sw = weight.sqrt();
+        let i = self.n_rows;
+        self.n_rows += 1;
+        self.rhs[i] = sw * rhs;
+        let nx_max = self.nv + 3 * MAX_CONTACTS;
+        let row = &mut self.rows[i * nx_max..i * nx_max + self.nx];
+        row.fill(0.0);
+        Ok(row)
+    }
+
+    /// Acceleration task `w‖a v̇ − rhs‖²` for one row `a` (length nv).
+    pub fn add_acceleration_row(&mut self, weight: f64, coeffs: &[f64], rhs: f64) -> Result<(), WbcError> {
+        check_slice("task coefficients", coeffs, self.nv)?;
+        let sw = weight.sqrt();
+        let row = self.push_row(weight, rhs)?;
+        for (r, c) in row.iter_mut().zip(coeffs) {
+            *r = sw * c;
+        }
+        Ok(())
+    }
+
+    /// Acceleration task `w‖J v̇ − rhs‖²` for every row of `jac` (`k × nv`), `rhs` of length `k`.
+    pub fn add_acceleration_task(&mut self, weight: f64, jac: &DMatrix<f64>, rhs: &[f64]) -> Result<(), WbcError> {
+        if jac.ncols() != self.nv || rhs.len() != jac.nrows() {
+            return Err(WbcError::WrongSize { what: "task jacobian / rhs", expected: self.nv, got: jac.ncols() });
+        }
+        let sw = weight.sqrt();
+        for r in 0..jac.nrows() {
+            let nv = self.nv;
+            let row = self.push_row(weight, rhs[r])?;
+            for c in 0..nv {
+                row[c] = sw * jac[(r, c)];
+            }
+            if let Some(i) = row.iter().position(|x| !x.is_finite()) {
+                return Err(WbcError::NonFinite { what: "task jacobian", index: i });
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds the reduced QP and solves it. Then [`Self::accelerations`], [`Self::force`] and
+    /// [`Self::torques`] hold the solution.
+    pub fn solve(&mut self) -> Result<QpReport, WbcError> {
+        let (nv, nc, nx) = (self.nv, self.nc, self.nx);
+        if let Some(slot) = (0..nc).find(|&s| !self.contact_set[s]) {
+            return Err(WbcError::InvalidParameter(format!("contact slot {slot} was not set")));
+        }
+        let nx_max = nv + 3 * MAX_CONTACTS;
+        let meq = 6 + 3 * nc;
+        self.ns.reset(nx, meq)?;
+        for r in 0..6 {
+            let row = self.ns.row_mut(r);
+            for c in 0..nv {
+                row[c] = self.mass[(r, c)];
+            }
+            for k in 0..3 * nc {
+                row[nv + k] = -self.jc[(k, r)];
+            }
+            self.eq_rhs[r] = -self.nle[r];
+        }
+        for k in 0..3 * nc {
+            let row = self.ns.row_mut(6 + k);
+            for c in 0..nv {
+                row[c] = self.jc[(k, c)];
+            }
+            self.eq_rhs[6 + k] = self.contact_acc[k / 3][k % 3];
+        }
+        self.ns.factor(&self.eq_rhs[..meq])?;
+        let nz = self.ns.dim();
+        let xp = self.ns.particular();
+        for i in 0..self.n_rows {
+            let row = &self.rows[i * nx_max..i * nx_max + nx];
+            self.rho[i] = row.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>() - self.rhs[i];
+            for c in 0..nz {
+                let col = self.ns.column(c);
+                self.w[i * nz + c] = row.iter().zip(col).map(|(a, b)| a * b).sum();
+            }
+        }
+        let eps = self.regularization;
+        for a in 0..nz {
+            for b in a..nz {
+                let mut s = 0.0;
+                for i in 0..self.n_rows {
+                    s += self.w[i * nz + a] * self.w[i * nz + b];
+                }
+                if a == b {
+                    s += eps;
+                }
+                self.h[a * nz + b] = s;
+                self.h[b * nz + a] = s;
+            }
+            let mut s = 0.0;
+            for i in 0..self.n_rows {
+                s += self.w[i * nz + a] * self.rho[i];
+            }
+            let col = self.ns.column(a);
+            s += eps * col.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>();
+            self.g[a] = s;
+        }
+        // Inequalities on the forces: rows c_fᵀ f ≥ b, mapped to z.
+        let mut m = 0;
+        for slot in 0..nc {
+            let lim = self.limits[slot];
+            let mu = if lim.inscribed { lim.mu / std::f64::consts::SQRT_2 } else { lim.mu };
+            let rows: [([f64; 3], f64); ROWS_PER_CONTACT] = [
+                ([0.0, 0.0, 1.0], lim.f_min),
+                ([0.0, 0.0, -1.0], -lim.f_max),
+                ([-1.0, 0.0, mu], 0.0),
+                ([1.0, 0.0, mu], 0.0),
+                ([0.0, -1.0, mu], 0.0),
+                ([0.0, 1.0, mu], 0.0),
+            ];
+            let o = nv + 3 * slot;
+            for (cf, b) in rows {
+                for c in 0..nz {
+                    let col = self.ns.column(c);
+                    self.cz[m * nz + c] = cf[0] * col[o] + cf[1] * col[o + 1] + cf[2] * col[o + 2];
+                }
+                self.dz[m] = b - (cf[0] * xp[o] + cf[1] * xp[o + 1] + cf[2] * xp[o + 2]);
+                m += 1;
+            }
+        }
+        let report = self.solver.solve(nz, m, &self.h, &self.g, &self.cz, &self.dz)?;
+        let z = &self.solver.solution()[..nz];
+        self.ns.expand(z, &mut self.x);
+        if self.x[..nx].iter().any(|v| !v.is_finite()) {
+            return Err(WbcError::NonFiniteResult("QP solution"));
+        }
+        for j in 0..nv - 6 {
+            let r = 6 + j;
+            let mut s = self.nle[r];
+            for c in 0..nv {
+                s += self.mass[(r, c)] * self.x[c];
+            }
+            for k in 0..3 * nc {
+                s -= self.jc[(k, r)] * self.x[nv + k];
+            }
+            self.tau[j] = s;
+        }
+        Ok(QpReport {
+            objective: report.objective + 0.5 * self.rho[..self.n_rows].iter().map(|r| r * r).sum::<f64>(),
+            ..report
+        })
+    }
+
+    /// Generalised accelerations `v̇` of the last solve (length nv).
+    pub fn accelerations(&self) -> &[f64] {
+        &self.x[..self.nv]
+    }
+
+    /// Contact force of stance slot `slot` (world axes) of the last solve (zero for an unused slot).
+    pub fn force(&self, slot: usize) -> Vector3<f64> {
+        if slot >= self.nc {
+            return Vector3::zeros();
+        }
+        let o = self.nv + 3 * slot;
+        Vector3::new(self.x[o], self.x[o + 1], self.x[o + 2])
+    }
+
+    /// Joint torques `τ = M_a v̇ + h_a − J_{c,a}ᵀ f` of the last solve (length nv − 6).
+    pub fn torques(&self) -> &[f64] {
+        &self.tau
+    }
+
+    /// Number of stance feet of the current problem.
+    pub fn n_contacts(&self) -> usize {
+        self.nc
+    }
+}
