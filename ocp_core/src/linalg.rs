@@ -60,3 +60,25 @@ pub fn assign_block(out: &mut DMatrixViewMut<'_, f64>, src: &DMatrixView<'_, f64
         AssignOp::Sub => *out -= src,
     }
 }
+
+/// `dst[r0.., c0..] = src` (whole `src`), one contiguous slice copy per column.
+#[inline]
+pub fn copy_block(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f64>) {
+    let (ld, (nr, nc)) = (dst.nrows(), src.shape());
+    let (d, s) = (dst.as_mut_slice(), src.as_slice());
+    for j in 0..nc {
+        d[(c0 + j) * ld + r0..(c0 + j) * ld + r0 + nr].copy_from_slice(&s[j * nr..(j + 1) * nr]);
+    }
+}
+
+/// `dst[r0.., c0..] = srcᵀ`.
+#[inline]
+pub fn copy_block_transposed(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f64>) {
+    let (ld, (nr, nc)) = (dst.nrows(), src.shape());
+    let (d, s) = (dst.as_mut_slice(), src.as_slice());
+    for j in 0..nc {
+        for i in 0..nr {
+            d[(c0 + i) * ld + r0 + j] = s[j * nr + i];
+        }
+    }
+}

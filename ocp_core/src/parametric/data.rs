@@ -64,10 +64,10 @@ impl ParametricData {
     /// that accumulate several cost terms.
     pub fn clear_cost_derivatives(&mut self) {
         for v in [&mut self.lx, &mut self.lp, &mut self.lu] {
-            v.fill(0.0);
+            v.as_mut_slice().fill(0.0);
         }
         for m in [&mut self.lxx, &mut self.lxp, &mut self.lxu, &mut self.lpp, &mut self.lpu, &mut self.luu] {
-            m.fill(0.0);
+            m.as_mut_slice().fill(0.0);
         }
     }
     /// Attaches a model-specific workspace.

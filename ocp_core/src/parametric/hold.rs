@@ -2,6 +2,7 @@
 
 use super::{ParametricActionModel, ParametricData};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
+use crate::linalg::{copy_block, copy_block_transposed};
 use crate::state::{ProductState, StateManifold};
 use std::sync::Arc;
 
@@ -41,29 +42,28 @@ impl HoldNode {
         let ws = workspace::<HoldWorkspace>(&mut data.workspace);
         let nx = ws.inner.xnext.len();
         data.cost = ws.inner.cost;
-        data.xnext.rows_mut(0, nx).copy_from(&ws.inner.xnext);
+        data.xnext.as_mut_slice()[..nx].copy_from_slice(ws.inner.xnext.as_slice());
         data.xnext.as_mut_slice()[nx..].copy_from_slice(p);
     }
 
     fn write_derivatives(&self, data: &mut ActionData, with_u: bool) {
         let ws = workspace::<HoldWorkspace>(&mut data.workspace);
         let d = &ws.inner;
-        let (ndx, np) = (d.lx.len(), d.lp.len());
-        data.fx.view_mut((0, 0), (ndx, ndx)).copy_from(&d.fx);
-        data.fx.view_mut((0, ndx), (ndx, np)).copy_from(&d.fp);
-        data.lx.rows_mut(0, ndx).copy_from(&d.lx);
-        data.lx.rows_mut(ndx, np).copy_from(&d.lp);
-        data.lxx.view_mut((0, 0), (ndx, ndx)).copy_from(&d.lxx);
-        data.lxx.view_mut((0, ndx), (ndx, np)).copy_from(&d.lxp);
-        data.lxx.view_mut((ndx, 0), (np, ndx)).tr_copy_from(&d.lxp);
-        data.lxx.view_mut((ndx, ndx), (np, np)).copy_from(&d.lpp);
+        let ndx = d.lx.len();
+        copy_block(&mut data.fx, 0, 0, &d.fx);
+        copy_block(&mut data.fx, 0, ndx, &d.fp);
+        data.lx.as_mut_slice()[..ndx].copy_from_slice(d.lx.as_slice());
+        data.lx.as_mut_slice()[ndx..].copy_from_slice(d.lp.as_slice());
+        copy_block(&mut data.lxx, 0, 0, &d.lxx);
+        copy_block(&mut data.lxx, 0, ndx, &d.lxp);
+        copy_block_transposed(&mut data.lxx, ndx, 0, &d.lxp);
+        copy_block(&mut data.lxx, ndx, ndx, &d.lpp);
         if with_u {
-            let nu = d.lu.len();
-            data.fu.view_mut((0, 0), (ndx, nu)).copy_from(&d.fu);
-            data.lu.copy_from(&d.lu);
-            data.lxu.view_mut((0, 0), (ndx, nu)).copy_from(&d.lxu);
-            data.lxu.view_mut((ndx, 0), (np, nu)).copy_from(&d.lpu);
-            data.luu.copy_from(&d.luu);
+            copy_block(&mut data.fu, 0, 0, &d.fu);
+            data.lu.as_mut_slice().copy_from_slice(d.lu.as_slice());
+            copy_block(&mut data.lxu, 0, 0, &d.lxu);
+            copy_block(&mut data.lxu, ndx, 0, &d.lpu);
+            data.luu.as_mut_slice().copy_from_slice(d.luu.as_slice());
         }
     }
 }

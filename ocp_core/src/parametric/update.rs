@@ -3,7 +3,7 @@
 use super::{ParametricCost, ParametricData};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
 use crate::error::{Location, OcpError, Result};
-use crate::linalg::DMatrix;
+use crate::linalg::{copy_block, copy_block_transposed, DMatrix};
 use crate::state::{ProductState, StateManifold};
 use std::sync::Arc;
 
@@ -160,20 +160,20 @@ impl ActionModel for ParameterUpdateNode {
     }
     fn calc_diff(&self, data: &mut ActionData, y: &[f64], u: &[f64]) {
         let Some(c) = &self.cost else { return };
-        let (nx, ndx, np) = (self.base.nx(), self.base.ndx(), self.np);
+        let (nx, ndx) = (self.base.nx(), self.base.ndx());
         let (x, p) = y.split_at(nx);
         let ws = workspace::<UpdateWorkspace>(&mut data.workspace);
         c.calc_diff(&mut ws.cost, x, p, u);
         let d = &ws.cost;
-        data.lx.rows_mut(0, ndx).copy_from(&d.lx);
-        data.lx.rows_mut(ndx, np).copy_from(&d.lp);
-        data.lu.copy_from(&d.lu);
-        data.lxx.view_mut((0, 0), (ndx, ndx)).copy_from(&d.lxx);
-        data.lxx.view_mut((0, ndx), (ndx, np)).copy_from(&d.lxp);
-        data.lxx.view_mut((ndx, 0), (np, ndx)).tr_copy_from(&d.lxp);
-        data.lxx.view_mut((ndx, ndx), (np, np)).copy_from(&d.lpp);
-        data.lxu.view_mut((0, 0), (ndx, self.nu)).copy_from(&d.lxu);
-        data.lxu.view_mut((ndx, 0), (np, self.nu)).copy_from(&d.lpu);
-        data.luu.copy_from(&d.luu);
+        data.lx.as_mut_slice()[..ndx].copy_from_slice(d.lx.as_slice());
+        data.lx.as_mut_slice()[ndx..].copy_from_slice(d.lp.as_slice());
+        data.lu.as_mut_slice().copy_from_slice(d.lu.as_slice());
+        copy_block(&mut data.lxx, 0, 0, &d.lxx);
+        copy_block(&mut data.lxx, 0, ndx, &d.lxp);
+        copy_block_transposed(&mut data.lxx, ndx, 0, &d.lxp);
+        copy_block(&mut data.lxx, ndx, ndx, &d.lpp);
+        copy_block(&mut data.lxu, 0, 0, &d.lxu);
+        copy_block(&mut data.lxu, ndx, 0, &d.lpu);
+        data.luu.as_mut_slice().copy_from_slice(d.luu.as_slice());
     }
 }

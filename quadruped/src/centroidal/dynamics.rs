@@ -138,8 +138,11 @@ impl CentroidalDynamics {
         let c = self.lever_origin(x);
         let implicit = self.scheme == Integration::Implicit;
         let (fx, fu) = (j.fx, j.fu);
-        fx.fill_with_identity();
-        fu.fill(0.0);
+        fx.as_mut_slice().fill(0.0);
+        for k in 0..12 {
+            fx[(k, k)] = 1.0;
+        }
+        fu.as_mut_slice().fill(0.0);
         for k in 0..3 {
             fx[(k, 6 + k)] = dt;
             fx[(3 + k, 9 + k)] = dt;
@@ -147,7 +150,7 @@ impl CentroidalDynamics {
         let mut sum_fx = Matrix3::zeros();
         let mut fp = j.fp;
         if let Some(fp) = fp.as_mut() {
-            fp.fill(0.0);
+            fp.as_mut_slice().fill(0.0);
         }
         let feet_fp = j.feet_col;
         for i in 0..4 {
