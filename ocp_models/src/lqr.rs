@@ -47,104 +47,217 @@ pub struct LqrModel {
     bounds: Option<ControlBounds>,
 }
 
-/// `a·b + c`: fused when the caller is compiled with FMA (`FMA = true`), separate otherwise.
-#[inline(always)]
-fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FMA {
+/// 4-lane arithmetic of the matrix–vector sweeps: AVX2 + FMA registers (only inside
+/// `#[target_feature(enable = "avx2,fma")]` code) or plain arrays.
+trait Lanes {
+    type R: Copy;
+    /// `a·b + c` on scalars (fused or not).
+    fn madd(a: f64, b: f64, c: f64) -> f64;
+    /// Loads `x[0..4]`.
+    ///
+    /// # Safety
+    /// `x[0..4]` must be readable.
+    unsafe fn load(x: *const f64) -> Self::R;
+    fn splat(a: f64) -> Self::R;
+    /// `a·b + c` lane-wise.
+    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
+    fn add(a: Self::R, b: Self::R) -> Self::R;
+    fn to_array(a: Self::R) -> [f64; 4];
+}
+
+/// AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+struct Fused;
+/// Separate multiply and add (baseline target).
+struct Plain;
+
+#[cfg(target_arch = "x86_64")]
+impl Lanes for Fused {
+    type R = std::arch::x86_64::__m256d;
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
         a.mul_add(b, c)
-    } else {
+    }
+    #[inline(always)]
+    unsafe fn load(x: *const f64) -> Self::R {
+        // SAFETY: 4 readable lanes (the caller's contract); AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_loadu_pd(x) }
+    }
+    #[inline(always)]
+    fn splat(a: f64) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_set1_pd(a) }
+    }
+    #[inline(always)]
+    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
+        // SAFETY: FMA is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
+    }
+    #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    #[inline(always)]
+    fn to_array(a: Self::R) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        // SAFETY: 4 writable lanes; AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), a) };
+        out
+    }
+}
+
+impl Lanes for Plain {
+    type R = [f64; 4];
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
         a * b + c
     }
+    #[inline(always)]
+    unsafe fn load(x: *const f64) -> Self::R {
+        // SAFETY: 4 readable lanes (the caller's contract).
+        unsafe { x.cast::<[f64; 4]>().read_unaligned() }
+    }
+    #[inline(always)]
+    fn splat(a: f64) -> Self::R {
+        [a; 4]
+    }
+    #[inline(always)]
+    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
+        [a[0] * b[0] + c[0], a[1] * b[1] + c[1], a[2] * b[2] + c[2], a[3] * b[3] + c[3]]
+    }
+    #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    #[inline(always)]
+    fn to_array(a: Self::R) -> [f64; 4] {
+        a
+    }
 }
 
-/// Column pairs of `M` (leading dimension `ld`, starting at column `c0`) times `x`, rows
-/// `r0..r0 + R`, into two accumulator chains (even and odd columns).
+/// Columns of `M` times `x` at `4V` rows from `m`, which points at the entry `(r0, c0)` of a
+/// column-major matrix with `ld` rows, into two accumulator chains (even and odd columns).
+///
+/// # Safety
+/// `m[j·ld + t]` must be readable for `j < x.len()`, `t < 4V`.
 #[inline(always)]
-fn sweep<const FMA: bool, const R: usize>(
+unsafe fn sweep<L: Lanes, const V: usize>(m: *const f64, ld: usize, x: &[f64], e: &mut [L::R; V], o: &mut [L::R; V]) {
+    let mut p = m;
+    let mut quads = x.chunks_exact(4);
+    for xq in &mut quads {
+        let s = [L::splat(xq[0]), L::splat(xq[1]), L::splat(xq[2]), L::splat(xq[3])];
+        for v in 0..V {
+            // SAFETY: the four columns of this chunk are < x.len(), rows 4v..4v + 4 ≤ 4V (the
+            // caller's contract).
+            unsafe {
+                e[v] = L::fmadd(L::load(p.add(4 * v)), s[0], e[v]);
+                o[v] = L::fmadd(L::load(p.add(ld + 4 * v)), s[1], o[v]);
+                e[v] = L::fmadd(L::load(p.add(2 * ld + 4 * v)), s[2], e[v]);
+                o[v] = L::fmadd(L::load(p.add(3 * ld + 4 * v)), s[3], o[v]);
+            }
+        }
+        p = p.wrapping_add(4 * ld);
+    }
+    for (c, &xj) in quads.remainder().iter().enumerate() {
+        let s = L::splat(xj);
+        for v in 0..V {
+            // SAFETY: column x.len() − remainder + c < x.len(), rows 4v..4v + 4 ≤ 4V.
+            let mv = unsafe { L::load(p.add(c * ld + 4 * v)) };
+            if c % 2 == 0 {
+                e[v] = L::fmadd(mv, s, e[v]);
+            } else {
+                o[v] = L::fmadd(mv, s, o[v]);
+            }
+        }
+    }
+}
+
+/// Rows `i..i + 4V` of `y = y0 + M[r0 .., c0 ..]·x (+ M[r0 .., c1 ..]·x1)`.
+///
+/// # Safety
+/// As [`sweep`] for rows `r .. r + 4V` of both segments.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn mv_block<L: Lanes, const V: usize>(
     m: &[f64],
     ld: usize,
-    r0: usize,
-    c0: usize,
-    x: &[f64],
-    e: &mut [f64; R],
-    o: &mut [f64; R],
+    r: usize,
+    (c0, x): (usize, &[f64]),
+    second: Option<(usize, &[f64])>,
+    y0: &[f64],
+    y: &mut [f64],
+    i: usize,
 ) {
-    let n = x.len();
-    let cols = &m[c0 * ld..(c0 + n) * ld];
-    // the column slices below are loop-invariant offsets into fixed-size chunks (checks hoisted)
-    for (cp, p) in cols.chunks_exact(2 * ld).zip(x.chunks_exact(2)) {
-        let (ce, co) = (&cp[r0..r0 + R], &cp[ld + r0..ld + r0 + R]);
-        for t in 0..R {
-            e[t] = madd::<FMA>(ce[t], p[0], e[t]);
-            o[t] = madd::<FMA>(co[t], p[1], o[t]);
+    let (mut e, mut o) = ([L::splat(0.0); V], [L::splat(0.0); V]);
+    let mp = m.as_ptr();
+    // SAFETY: the caller's contract.
+    unsafe {
+        sweep::<L, V>(mp.add(c0 * ld + r), ld, x, &mut e, &mut o);
+        if let Some((c1, x1)) = second {
+            sweep::<L, V>(mp.add(c1 * ld + r), ld, x1, &mut e, &mut o);
         }
     }
-    if n % 2 == 1 {
-        let ce = &cols[(n - 1) * ld + r0..(n - 1) * ld + r0 + R];
-        for t in 0..R {
-            e[t] = madd::<FMA>(ce[t], x[n - 1], e[t]);
+    for v in 0..V {
+        let s = L::to_array(L::add(e[v], o[v]));
+        let (y0, y) = (&y0[i + 4 * v..i + 4 * v + 4], &mut y[i + 4 * v..i + 4 * v + 4]);
+        for t in 0..4 {
+            y[t] = y0[t] + s[t];
         }
     }
 }
 
-/// `y += M[r0 .. r0 + y.len(), c0 ..]·x (+ M[r0 .., c1 ..]·x1)` for a column-major `m` with
-/// `ld` rows: blocks of 8 and 4 rows accumulated in registers over all columns of both segments
-/// (one pass over `M`, `y` read and written once), scalar rows last.
+/// `y = y0 + M[r0 .. r0 + y.len(), c0 ..]·x (+ M[r0 .., c1 ..]·x1)` for a column-major `m` with
+/// `ld` rows: blocks of 12, 8 and 4 rows accumulated in registers over all columns of both
+/// segments (one pass over `M`, `y` written once), scalar rows last. Panics when `m` is too
+/// short (one check; the sweeps then read without checks).
 #[inline(always)]
-fn axpy_columns<const FMA: bool>(
+fn mat_vec<L: Lanes>(
     m: &[f64],
     ld: usize,
     r0: usize,
     (c0, x): (usize, &[f64]),
     second: Option<(usize, &[f64])>,
+    y0: &[f64],
     y: &mut [f64],
 ) {
-    #[inline(always)]
-    fn block<const FMA: bool, const R: usize>(
-        m: &[f64],
-        ld: usize,
-        r0: usize,
-        (c0, x): (usize, &[f64]),
-        second: Option<(usize, &[f64])>,
-        y: &mut [f64],
-    ) {
-        let (mut e, mut o) = ([0.0; R], [0.0; R]);
-        sweep::<FMA, R>(m, ld, r0, c0, x, &mut e, &mut o);
-        if let Some((c1, x1)) = second {
-            sweep::<FMA, R>(m, ld, r0, c1, x1, &mut e, &mut o);
-        }
-        for (t, yt) in y[..R].iter_mut().enumerate() {
-            *yt += e[t] + o[t];
-        }
-    }
     let rows = y.len();
+    assert!(y0.len() >= rows && r0 + rows <= ld);
+    let fits = |c: usize, n: usize| n == 0 || rows == 0 || m.len() >= (c + n - 1) * ld + r0 + rows;
+    assert!(fits(c0, x.len()) && second.is_none_or(|(c1, x1)| fits(c1, x1.len())));
     let mut i = 0;
-    while i + 8 <= rows {
-        block::<FMA, 8>(m, ld, r0 + i, (c0, x), second, &mut y[i..]);
+    // SAFETY (all blocks): rows r0 + i .. r0 + i + 4V ≤ r0 + rows of columns c..c + len of each
+    // segment lie within `m` (checked above).
+    while i + 12 <= rows {
+        unsafe { mv_block::<L, 3>(m, ld, r0 + i, (c0, x), second, y0, y, i) };
+        i += 12;
+    }
+    if i + 8 <= rows {
+        unsafe { mv_block::<L, 2>(m, ld, r0 + i, (c0, x), second, y0, y, i) };
         i += 8;
     }
     if i + 4 <= rows {
-        block::<FMA, 4>(m, ld, r0 + i, (c0, x), second, &mut y[i..]);
+        unsafe { mv_block::<L, 1>(m, ld, r0 + i, (c0, x), second, y0, y, i) };
         i += 4;
     }
-    for (k, yk) in y.iter_mut().enumerate().skip(i) {
-        let mut s = x.iter().enumerate().fold(0.0, |s, (j, &xj)| madd::<FMA>(m[(c0 + j) * ld + r0 + k], xj, s));
+    for k in i..rows {
+        let mut s = x.iter().enumerate().fold(0.0, |s, (j, &xj)| L::madd(m[(c0 + j) * ld + r0 + k], xj, s));
         if let Some((c1, x1)) = second {
-            s = x1.iter().enumerate().fold(s, |s, (j, &xj)| madd::<FMA>(m[(c1 + j) * ld + r0 + k], xj, s));
+            s = x1.iter().enumerate().fold(s, |s, (j, &xj)| L::madd(m[(c1 + j) * ld + r0 + k], xj, s));
         }
-        *yk += s;
+        y[k] = y0[k] + s;
     }
 }
 
 /// `a·b`, four interleaved chains.
 #[inline(always)]
-fn dot<const FMA: bool>(a: &[f64], b: &[f64]) -> f64 {
+fn dot<L: Lanes>(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail = ca.remainder().iter().zip(cb.remainder()).fold(0.0, |s, (x, y)| madd::<FMA>(*x, *y, s));
+    let tail = ca.remainder().iter().zip(cb.remainder()).fold(0.0, |s, (x, y)| L::madd(*x, *y, s));
     for (x, y) in ca.zip(cb) {
         for t in 0..4 {
-            acc[t] = madd::<FMA>(x[t], y[t], acc[t]);
+            acc[t] = L::madd(x[t], y[t], acc[t]);
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
@@ -293,35 +406,32 @@ impl LqrModel {
     /// `Lx = Q x + N u + q` and `Lu = R u + Nᵀx + r` into the data (only `Lx = Q x + q` without
     /// `u`); returns `ℓ = ½(xᵀLx + uᵀLu + qᵀx + rᵀu)` (the terminal `½xᵀQx + qᵀx` without `u`).
     #[inline(always)]
-    fn cost_and_gradient<const FMA: bool>(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
+    fn cost_and_gradient<L: Lanes>(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
         let (nx, nz) = (self.nx(), self.h.nrows());
         let h = self.h.as_slice();
+        let (qv, rv) = (self.qvec.as_slice(), self.rvec.as_slice());
         let lx = data.lx.as_mut_slice();
-        lx.copy_from_slice(self.qvec.as_slice());
         let Some(u) = u else {
-            axpy_columns::<FMA>(h, nz, 0, (0, x), None, lx);
-            return 0.5 * (dot::<FMA>(lx, x) + dot::<FMA>(self.qvec.as_slice(), x));
+            mat_vec::<L>(h, nz, 0, (0, x), None, qv, lx);
+            return 0.5 * (dot::<L>(lx, x) + dot::<L>(qv, x));
         };
         let lu = data.lu.as_mut_slice();
-        lu.copy_from_slice(self.rvec.as_slice());
         // [Lx; Lu] = [q; r] + [[Q N]; [Nᵀ R]]·[x; u], without the N blocks when N = 0
         let (nu_x, x_nu) = if self.has_n { (Some((nx, u)), Some((0, x))) } else { (None, None) };
-        axpy_columns::<FMA>(h, nz, 0, (0, x), nu_x, lx);
-        axpy_columns::<FMA>(h, nz, nx, (nx, u), x_nu, lu);
-        0.5 * (dot::<FMA>(lx, x)
-            + dot::<FMA>(self.qvec.as_slice(), x)
-            + dot::<FMA>(lu, u)
-            + dot::<FMA>(self.rvec.as_slice(), u))
+        mat_vec::<L>(h, nz, 0, (0, x), nu_x, qv, lx);
+        mat_vec::<L>(h, nz, nx, (nx, u), x_nu, rv, lu);
+        0.5 * (dot::<L>(lx, x)
+            + dot::<L>(self.qvec.as_slice(), x)
+            + dot::<L>(lu, u)
+            + dot::<L>(self.rvec.as_slice(), u))
     }
 
     /// `x⁺ = A x + B u + f` and the cost with its gradient.
     #[inline(always)]
-    fn calc_generic<const FMA: bool>(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+    fn calc_generic<L: Lanes>(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
         let nx = self.nx();
-        let xn = data.xnext.as_mut_slice();
-        xn.copy_from_slice(self.f.as_slice());
-        axpy_columns::<FMA>(self.ab.as_slice(), nx, 0, (0, x), Some((nx, u)), xn);
-        data.cost = self.cost_and_gradient::<FMA>(data, x, Some(u));
+        mat_vec::<L>(self.ab.as_slice(), nx, 0, (0, x), Some((nx, u)), self.f.as_slice(), data.xnext.as_mut_slice());
+        data.cost = self.cost_and_gradient::<L>(data, x, Some(u));
     }
 
     /// [`Self::calc_generic`] compiled with AVX2 + FMA.
@@ -331,7 +441,7 @@ impl LqrModel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn calc_fma(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
-        self.calc_generic::<true>(data, x, u);
+        self.calc_generic::<Fused>(data, x, u);
     }
 
     /// The terminal cost and gradient compiled with AVX2 + FMA.
@@ -341,7 +451,7 @@ impl LqrModel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn terminal_fma(&self, data: &mut ActionData, x: &[f64]) -> f64 {
-        self.cost_and_gradient::<true>(data, x, None)
+        self.cost_and_gradient::<Fused>(data, x, None)
     }
 }
 
@@ -376,7 +486,7 @@ impl ActionModel for LqrModel {
             // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
             return unsafe { self.calc_fma(data, x, u) };
         }
-        self.calc_generic::<false>(data, x, u);
+        self.calc_generic::<Plain>(data, x, u);
     }
     /// Nothing to do: `Lx`, `Lu` were computed by `calc` at this point and the other blocks are
     /// constant.
@@ -390,7 +500,7 @@ impl ActionModel for LqrModel {
             data.cost = unsafe { self.terminal_fma(data, x) };
             return;
         }
-        data.cost = self.cost_and_gradient::<false>(data, x, None);
+        data.cost = self.cost_and_gradient::<Plain>(data, x, None);
     }
     /// Nothing to do (`Lx` from `calc_terminal`, `Lxx = Q` constant).
     fn calc_diff_terminal(&self, _data: &mut ActionData, _x: &[f64]) {}

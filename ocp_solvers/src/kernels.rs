@@ -17,6 +17,16 @@ pub(crate) trait Arith {
     fn load(x: &[f64]) -> Self::R;
     /// Stores 4 lanes into `y[0..4]`.
     fn store(y: &mut [f64], r: Self::R);
+    /// Loads 4 lanes from `x[0..4]`.
+    ///
+    /// # Safety
+    /// `x[0..4]` must be readable.
+    unsafe fn loadp(x: *const f64) -> Self::R;
+    /// Stores 4 lanes into `y[0..4]`.
+    ///
+    /// # Safety
+    /// `y[0..4]` must be writable.
+    unsafe fn storep(y: *mut f64, r: Self::R);
     /// Broadcasts a scalar.
     fn splat(a: f64) -> Self::R;
     /// `a·b + c` lane-wise.
@@ -52,6 +62,16 @@ impl Arith for Fused {
         assert!(y.len() >= 4);
         // SAFETY: 4 writable lanes (checked above).
         unsafe { std::arch::x86_64::_mm256_storeu_pd(y.as_mut_ptr(), r) }
+    }
+    #[inline(always)]
+    unsafe fn loadp(x: *const f64) -> Self::R {
+        // SAFETY: 4 readable lanes (the caller's contract); AVX2 is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_loadu_pd(x) }
+    }
+    #[inline(always)]
+    unsafe fn storep(y: *mut f64, r: Self::R) {
+        // SAFETY: 4 writable lanes (the caller's contract).
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(y, r) }
     }
     #[inline(always)]
     fn splat(a: f64) -> Self::R {
@@ -106,6 +126,16 @@ impl Arith for Plain {
     #[inline(always)]
     fn store(y: &mut [f64], r: Self::R) {
         y[..4].copy_from_slice(&r);
+    }
+    #[inline(always)]
+    unsafe fn loadp(x: *const f64) -> Self::R {
+        // SAFETY: 4 readable lanes (the caller's contract).
+        unsafe { x.cast::<[f64; 4]>().read_unaligned() }
+    }
+    #[inline(always)]
+    unsafe fn storep(y: *mut f64, r: Self::R) {
+        // SAFETY: 4 writable lanes (the caller's contract).
+        unsafe { y.cast::<[f64; 4]>().write_unaligned(r) }
     }
     #[inline(always)]
     fn splat(a: f64) -> Self::R {
@@ -183,60 +213,74 @@ pub(crate) enum Init<'a> {
     From(&'a [f64], usize),
 }
 
-/// A `4V × NC` register tile at rows `i..i + 4V` of the columns `j..j + NC` (`bc` holds those
-/// columns of `B`): `4V·NC` independent accumulators, one load per 4 rows and one broadcast per
-/// column at each `p`.
+/// [`Init`] at one tile: the pointer is at the tile's entry `(i, j)` of `C₀`.
+#[derive(Clone, Copy)]
+enum InitAt {
+    Acc,
+    Zero,
+    From(*const f64, usize),
+}
+
+/// A `4V × NC` register tile: `C[0..4V, 0..NC] = init + α·A[0..4V, 0..k]·B[0..k, 0..NC]` with the
+/// pointers at the tile's entries `(i, 0)` of `A`, `(0, j)` of `B` and `(i, j)` of `C`:
+/// `4V·NC` independent accumulators, one load per 4 rows and one broadcast per column at each `p`.
+///
+/// # Safety
+/// Every entry addressed (`a[p·lda + r]`, `b[q·ldb + p]`, `c[q·ldc + r]` and `C₀` likewise, for
+/// `r < 4V`, `q < NC`, `p < k`) must be in bounds of its allocation (checked once by [`gemm`]).
 #[inline(always)]
-fn gemm_tile<A: Arith, const V: usize, const NC: usize>(
-    c: &mut [f64],
+unsafe fn gemm_tile<A: Arith, const V: usize, const NC: usize>(
+    c: *mut f64,
     ldc: usize,
-    init: Init,
-    a: &[f64],
+    init: InitAt,
+    a: *const f64,
     lda: usize,
-    bc: &[&[f64]; NC],
+    b: *const f64,
+    ldb: usize,
     k: usize,
-    i: usize,
-    j: usize,
     alpha: f64,
 ) {
     let mut acc = [[A::splat(0.0); V]; NC];
+    let mut ap = a;
     for p in 0..k {
-        let col = &a[p * lda + i..p * lda + i + 4 * V];
         let mut av = [A::splat(0.0); V];
         for v in 0..V {
-            av[v] = A::load(&col[4 * v..]);
+            av[v] = A::loadp(ap.add(4 * v));
         }
         for q in 0..NC {
-            let s = A::splat(bc[q][p]);
+            let s = A::splat(*b.add(q * ldb + p));
             for v in 0..V {
                 acc[q][v] = A::fmadd(s, av[v], acc[q][v]);
             }
         }
+        ap = ap.wrapping_add(lda);
     }
     let al = A::splat(alpha);
     for q in 0..NC {
-        let o = (j + q) * ldc + i;
-        let out = &mut c[o..o + 4 * V];
+        let out = c.add(q * ldc);
         for v in 0..V {
             let base = match init {
-                Init::Acc => A::load(&out[4 * v..]),
-                Init::Zero => A::splat(0.0),
-                Init::From(c0, ld0) => A::load(&c0[(j + q) * ld0 + i + 4 * v..]),
+                InitAt::Acc => A::loadp(out.add(4 * v)),
+                InitAt::Zero => A::splat(0.0),
+                InitAt::From(c0, ld0) => A::loadp(c0.add(q * ld0 + 4 * v)),
             };
-            A::store(&mut out[4 * v..], A::fmadd(al, acc[q][v], base));
+            A::storep(out.add(4 * v), A::fmadd(al, acc[q][v], base));
         }
     }
 }
 
 /// Columns `j..j + NC` over rows `r0..m`: 12-, 8- and 4-row tiles, then scalar rows.
+///
+/// # Safety
+/// As [`gemm_tile`] for rows `r0..m` of columns `j..j + NC` (checked once by [`gemm`]).
 #[inline(always)]
-fn gemm_cols<A: Arith, const NC: usize>(
-    c: &mut [f64],
+unsafe fn gemm_cols<A: Arith, const NC: usize>(
+    c: *mut f64,
     ldc: usize,
-    init: Init,
-    a: &[f64],
+    init: InitAt,
+    a: *const f64,
     lda: usize,
-    b: &[f64],
+    b: *const f64,
     ldb: usize,
     m: usize,
     k: usize,
@@ -244,38 +288,49 @@ fn gemm_cols<A: Arith, const NC: usize>(
     r0: usize,
     alpha: f64,
 ) {
-    let mut bc: [&[f64]; NC] = [&[]; NC];
-    for (q, bq) in bc.iter_mut().enumerate() {
-        *bq = &b[(j + q) * ldb..(j + q) * ldb + k];
-    }
+    let bj = b.add(j * ldb);
+    let at = |i: usize| match init {
+        InitAt::From(c0, ld0) => InitAt::From(c0.wrapping_add(j * ld0 + i), ld0),
+        other => other,
+    };
     let mut i = r0;
     while NC <= 3 && i + 12 <= m {
-        gemm_tile::<A, 3, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
+        gemm_tile::<A, 3, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
         i += 12;
     }
     if i + 8 <= m {
-        gemm_tile::<A, 2, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
+        gemm_tile::<A, 2, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
         i += 8;
     }
     if i + 4 <= m {
-        gemm_tile::<A, 1, NC>(c, ldc, init, a, lda, &bc, k, i, j, alpha);
+        gemm_tile::<A, 1, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
         i += 4;
     }
     while i < m {
         for q in 0..NC {
             let mut acc = 0.0;
             for p in 0..k {
-                acc = A::madd(bc[q][p], a[p * lda + i], acc);
+                acc = A::madd(*bj.add(q * ldb + p), *a.add(p * lda + i), acc);
             }
-            let o = (j + q) * ldc + i;
-            let base = match init {
-                Init::Acc => c[o],
-                Init::Zero => 0.0,
-                Init::From(c0, ld0) => c0[(j + q) * ld0 + i],
+            let o = c.add((j + q) * ldc + i);
+            let base = match at(i) {
+                InitAt::Acc => *o,
+                InitAt::Zero => 0.0,
+                InitAt::From(c0, ld0) => *c0.add(q * ld0),
             };
-            c[o] = A::madd(alpha, acc, base);
+            *o = A::madd(alpha, acc, base);
         }
         i += 1;
+    }
+}
+
+/// Smallest slice length holding column-major `rows × cols` entries with leading dimension `ld`.
+#[inline(always)]
+fn extent(rows: usize, cols: usize, ld: usize) -> usize {
+    if rows == 0 || cols == 0 {
+        0
+    } else {
+        (cols - 1) * ld + rows
     }
 }
 
@@ -284,6 +339,9 @@ fn gemm_cols<A: Arith, const NC: usize>(
 /// `lower`, a column group starting at column `j` only computes rows `4⌊j/4⌋..m` (the lower
 /// triangle and a few entries above it, so blocks start on 4-row boundaries). The groups depend
 /// on `m` only, so two `lower` products with the same `m` compute the same entries.
+///
+/// Panics when a slice is too short for its matrix (one check here; the tiles then address
+/// entries without further checks).
 #[inline(always)]
 pub(crate) fn gemm<A: Arith>(
     c: &mut [f64],
@@ -299,17 +357,36 @@ pub(crate) fn gemm<A: Arith>(
     alpha: f64,
     lower: bool,
 ) {
+    assert!(c.len() >= extent(m, n, ldc));
+    if m == 0 || n == 0 {
+        return;
+    }
+    assert!(a.len() >= extent(m, k, lda) && b.len() >= extent(k, n, ldb));
+    let init = match init {
+        Init::Acc => InitAt::Acc,
+        Init::Zero => InitAt::Zero,
+        Init::From(c0, ld0) => {
+            assert!(c0.len() >= extent(m, n, ld0));
+            InitAt::From(c0.as_ptr(), ld0)
+        }
+    };
+    let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
     // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are 12 rows;
     // 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers)
     let nc = if m >= 12 { 3 } else { 4 };
     let mut j = 0;
     while j < n {
         let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        match (n - j).min(nc) {
-            1 => gemm_cols::<A, 1>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
-            2 => gemm_cols::<A, 2>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
-            3 => gemm_cols::<A, 3>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
-            _ => gemm_cols::<A, 4>(c, ldc, init, a, lda, b, ldb, m, k, j, r0, alpha),
+        // SAFETY: the tiles address rows r0..m < m of columns j..j + nc ≤ n of C (and C₀), rows
+        // r0..m of columns 0..k of A and rows 0..k of columns j..j + nc of B, all within the
+        // extents checked above.
+        unsafe {
+            match (n - j).min(nc) {
+                1 => gemm_cols::<A, 1>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
+                2 => gemm_cols::<A, 2>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
+                3 => gemm_cols::<A, 3>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
+                _ => gemm_cols::<A, 4>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
+            }
         }
         j += nc;
     }
