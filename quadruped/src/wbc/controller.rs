@@ -164,6 +164,19 @@ impl WholeBodyController {
         self.anchors = [None; 4];
     }
 
+    /// Sets the stance anchor `p_td` of foot `foot` (0..4, sole point, world), e.g. the planned foothold
+    /// at touchdown; `None` re-anchors at the next stance tick. Only matters with `contact.kp > 0`.
+    pub fn set_anchor(&mut self, foot: usize, anchor: Option<Vector3<f64>>) -> Result<(), WbcError> {
+        if foot >= 4 {
+            return Err(WbcError::WrongSize { what: "foot index", expected: 4, got: foot });
+        }
+        if let Some(a) = anchor {
+            check_slice("anchor", a.as_slice(), 3)?;
+        }
+        self.anchors[foot] = anchor;
+        Ok(())
+    }
+
     /// The output of the last successful [`Self::step`].
     pub fn output(&self) -> &WbcOutput {
         &self.out

@@ -232,7 +232,7 @@ impl DenseQp {
                     s -= l[i * n + k] * l[jj * n + k];
                 }
                 if i == jj {
-                    if !(s > 0.0) {
+                    if s.is_nan() || s <= 0.0 {
                         return Err(WbcError::NotConvex { row: i, pivot: s });
                     }
                     l[i * n + i] = s.sqrt();

@@ -30,7 +30,7 @@ impl JointPd {
     /// Checks finite, non-negative gains and a positive limit.
     pub fn validate(&self) -> Result<(), WbcError> {
         let gains_ok = std::iter::once(self.p).chain(self.d).all(|x| x.is_finite() && x >= 0.0);
-        if !gains_ok || !(self.torque_limit.is_finite() && self.torque_limit > 0.0) {
+        if !(gains_ok && self.torque_limit.is_finite() && self.torque_limit > 0.0) {
             return Err(WbcError::InvalidParameter(format!("bad joint PD {self:?}")));
         }
         Ok(())

@@ -34,8 +34,12 @@ pub struct WbcSettings {
     pub dt: f64,
     /// Swing-foot position tracking (original: K_p 100, K_d 20, w 1000).
     pub swing: TaskGains,
-    /// Stance-foot PD about the contact point at touchdown, `a* = −K_p(p − p_td) − K_d ṗ` (hard
-    /// equality; the weight is unused). Original: K_p 100, K_d 20.
+    /// Stance-foot PD about the anchor `p_td` (the sole point at the first stance tick, or
+    /// [`super::WholeBodyController::set_anchor`]), `a* = −K_p(p − p_td) − K_d ṗ` (hard equality; the
+    /// weight is unused). Default K_p 0, K_d 20. The original used K_p 100, but TSID ran on its own
+    /// integrated state, where the feet follow the constraint exactly; on the measured state an anchor
+    /// taken a few mm above the ground makes the equality fight the ground (measured in the built-in
+    /// simulator: a 3 mm error lifts the base 3 cm in 1.5 s when the height is not tracked).
     pub contact: TaskGains,
     /// Base roll/pitch (original: K_p 100, K_d 20, w 100).
     pub base_orientation: TaskGains,
@@ -64,7 +68,7 @@ impl Default for WbcSettings {
         Self {
             dt: 1e-3,
             swing: TaskGains { kp: 100.0, kd: 20.0, weight: 1000.0 },
-            contact: TaskGains { kp: 100.0, kd: 20.0, weight: 0.0 },
+            contact: TaskGains { kp: 0.0, kd: 20.0, weight: 0.0 },
             base_orientation: trunk,
             base_height: trunk,
             posture: TaskGains { kp: 10.0, kd: 2.0 * 10f64.sqrt(), weight: 1.0 },
