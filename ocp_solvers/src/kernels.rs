@@ -482,6 +482,9 @@ pub(crate) fn symmetrize_lower<A: Arith>(m: &mut [f64], n: usize) {
 pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
     debug_assert_eq!(n & 3, 0);
     let l = &mut l[..n * n];
+    // pivot checks, evaluated once at the end (a bad pivot only makes later entries NaN):
+    // `p > 0` fails for p ≤ 0 and NaN, `0·p` is NaN for p = ±∞
+    let (mut positive, mut inf) = (true, 0.0f64);
     for j0 in (0..n).step_by(4) {
         let mut d = [[0.0f64; 4]; 4];
         let mut inv = [0.0f64; 4];
@@ -502,10 +505,8 @@ pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
                 }
                 for q in 0..4 {
                     let p = d[q][q];
-                    // rejects p ≤ 0, ±∞ and NaN with two compares (`is_finite` is integer code)
-                    if !(p > 0.0 && p < f64::INFINITY) {
-                        return false;
-                    }
+                    positive &= p > 0.0;
+                    inf += 0.0 * p;
                     let s = p.sqrt();
                     d[q][q] = s;
                     inv[q] = 1.0 / s;
@@ -533,7 +534,7 @@ pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
             }
         }
     }
-    true
+    positive && inf == 0.0
 }
 
 /// Runs `$body` with the constant `$i` bound to each of the listed indices, in order: nested
@@ -758,6 +759,11 @@ mod tests {
         assert!((r * &spd - bm).amax() < 1e-11);
         let mut not_pd = -DMatrix::<f64>::identity(4, 4);
         assert!(!cholesky4::<A>(not_pd.as_mut_slice(), 4));
+        for bad in [f64::INFINITY, f64::NAN, 0.0] {
+            let mut m = DMatrix::<f64>::identity(8, 8);
+            m[(5, 5)] = bad;
+            assert!(!cholesky4::<A>(m.as_mut_slice(), 8), "{bad}");
+        }
         let t = A::transpose4([
             A::load(&[0.0, 1.0, 2.0, 3.0]),
             A::load(&[4.0, 5.0, 6.0, 7.0]),

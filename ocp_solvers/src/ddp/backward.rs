@@ -102,7 +102,19 @@ fn panel_gains<A: Arith, const C: usize>(
     let nz = ndx + nu;
     let q = nw.q.as_slice();
     let l = &mut nw.llt.as_mut_slice()[..C * C];
+    if nu == C {
+        // whole columns (the strict upper triangle is scratch for `cholesky4` and unread by the
+        // panel solve): constant-length copies
+        for j in 0..C {
+            let src = &q[(ndx + j) * nz + ndx..(ndx + j) * nz + ndx + C];
+            l[j * C..(j + 1) * C].copy_from_slice(src);
+            l[j * C + j] += shift;
+        }
+    }
     for j in 0..C {
+        if nu == C {
+            break;
+        }
         let col = &mut l[j * C..(j + 1) * C];
         if j < nu {
             col[j..nu].copy_from_slice(&q[(ndx + j) * nz + ndx + j..(ndx + j) * nz + nz]);
@@ -122,6 +134,7 @@ fn panel_gains<A: Arith, const C: usize>(
         *v = 1.0 / l[i * C + i];
     }
     let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
+    assert!(q.len() >= nz * nz && kfb.len() >= nu * ndx);
     let m = ndx + 1;
     for r in (0..m).step_by(4) {
         // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
@@ -130,7 +143,16 @@ fn panel_gains<A: Arith, const C: usize>(
         if r + 4 <= ndx {
             for i in 0..C {
                 if i < nu {
-                    y[i] = A::load(&q[(ndx + i) * nz + r..]);
+                    // SAFETY: rows r..r + 4 ≤ ndx of column ndx + i < nz of the nz × nz `q`
+                    // (length checked at entry)
+                    y[i] = unsafe { A::loadp(q.as_ptr().add((ndx + i) * nz + r)) };
+                }
+            }
+        } else if r == ndx {
+            // the padded panel of `k` alone: [Quᵢ 0 0 0]
+            for i in 0..C {
+                if i < nu {
+                    y[i] = A::load(&[nw.qv[ndx + i], 0.0, 0.0, 0.0]);
                 }
             }
         } else {
@@ -150,6 +172,21 @@ fn panel_gains<A: Arith, const C: usize>(
             }
         }
         solve_panel::<A, C>(&mut y, l, &inv);
+        if r + 4 <= ndx && nu == C {
+            // a full panel of K: four columns r..r+4 of the nu × ndx `kfb`, rows in 4-blocks
+            let kp = kfb.as_mut_ptr();
+            for_each_const!(G in [0 4 8 12 16 20] {
+                if G < C {
+                    let t = A::transpose4([y[G], y[G + 1], y[G + 2], y[G + 3]]);
+                    for (a, ta) in t.into_iter().enumerate() {
+                        // SAFETY: column r + a < ndx, rows G..G + 4 ≤ C = nu of the nu × ndx
+                        // `kfb` (length checked at entry)
+                        unsafe { A::storep(kp.add((r + a) * nu + G), ta) };
+                    }
+                }
+            });
+            continue;
+        }
         for_each_const!(G in [0 4 8 12 16 20] {
             if G < C {
                 // t[a] = K[G..G+4, r+a] (k for r + a = ndx)
