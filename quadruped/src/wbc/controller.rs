@@ -154,6 +154,11 @@ impl WholeBodyController {
         &self.settings
     }
 
+    /// The inverse-dynamics QP of the last tick (e.g. [`InverseDynamicsQp::reduced`]).
+    pub fn qp(&self) -> &InverseDynamicsQp {
+        &self.qp
+    }
+
     /// The model.
     pub fn model(&self) -> &Model {
         &self.model

@@ -31,6 +31,6 @@ pub use dense_qp::{DenseQp, QpReport};
 pub use error::WbcError;
 pub use nullspace::NullSpace;
 pub use pd::JointPd;
-pub use qp::{ForceLimits, InverseDynamicsQp, MAX_CONTACTS, MAX_TASK_ROWS};
+pub use qp::{ForceLimits, InverseDynamicsQp, ReducedQp, MAX_CONTACTS, MAX_TASK_ROWS};
 pub use settings::{TaskGains, WbcSettings};
 pub use swing::{bump, SwingLock, SwingParams, SwingSample, SwingTrajectory};

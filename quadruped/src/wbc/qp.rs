@@ -65,6 +65,23 @@ impl ForceLimits {
     }
 }
 
+/// View of the reduced inequality-only QP `min ½zᵀHz + gᵀz s.t. C z ≥ d` (row-major data).
+#[derive(Clone, Copy, Debug)]
+pub struct ReducedQp<'a> {
+    /// Variables (`nv − 6`).
+    pub n: usize,
+    /// Inequalities (6 per stance foot).
+    pub m: usize,
+    /// Hessian `H` (`n × n`).
+    pub h: &'a [f64],
+    /// Gradient `g`.
+    pub g: &'a [f64],
+    /// Constraint matrix `C` (`m × n`).
+    pub c: &'a [f64],
+    /// Bounds `d`.
+    pub d: &'a [f64],
+}
+
 /// The QP builder and solver; buffers for a model with `nv` velocities and up to [`MAX_CONTACTS`]
 /// contacts, so that a solve does not allocate.
 #[derive(Clone, Debug)]
@@ -353,6 +370,14 @@ impl InverseDynamicsQp {
             objective: report.objective + 0.5 * self.rho[..self.n_rows].iter().map(|r| r * r).sum::<f64>(),
             ..report
         })
+    }
+
+    /// The reduced QP of the last [`Self::solve`] (`min ½zᵀHz + gᵀz s.t. C z ≥ d`, row-major), e.g.
+    /// to cross-check [`DenseQp`] against another solver.
+    pub fn reduced(&self) -> ReducedQp<'_> {
+        let n = self.ns.dim();
+        let m = ROWS_PER_CONTACT * self.nc;
+        ReducedQp { n, m, h: &self.h[..n * n], g: &self.g[..n], c: &self.cz[..m * n], d: &self.dz[..m] }
     }
 
     /// Generalised accelerations `v̇` of the last solve (length nv).
