@@ -419,25 +419,24 @@ fn load4<A: Arith>(x: &[f64], o: usize, ld: usize) -> [A::R; 4] {
 /// (leading dimension `ldd`): 4×4 register transposes, scalar edges.
 #[inline(always)]
 pub(crate) fn transpose<A: Arith>(dst: &mut [f64], ldd: usize, src: &[f64], lds: usize, r: usize, c: usize) {
+    assert!(src.len() >= extent(r, c, lds) && dst.len() >= extent(c, r, ldd));
     let (r4, c4) = (r / 4 * 4, c / 4 * 4);
-    for j4 in 0..c / 4 {
-        let j = 4 * j4;
-        // four source columns (rows 0..r4) and the destination rows j..j+4 of every column
-        let col = |q: usize| &src[(j + q) * lds..(j + q) * lds + r4];
-        let s = [col(0), col(1), col(2), col(3)];
-        for i4 in 0..r / 4 {
-            let i = 4 * i4;
-            let t = A::transpose4([
-                A::load(&s[0][i..i + 4]),
-                A::load(&s[1][i..i + 4]),
-                A::load(&s[2][i..i + 4]),
-                A::load(&s[3][i..i + 4]),
-            ]);
-            let d = &mut dst[i * ldd + j..(i + 3) * ldd + j + 4];
-            A::store(&mut d[..4], t[0]);
-            A::store(&mut d[ldd..ldd + 4], t[1]);
-            A::store(&mut d[2 * ldd..2 * ldd + 4], t[2]);
-            A::store(&mut d[3 * ldd..3 * ldd + 4], t[3]);
+    let (sp, dp) = (src.as_ptr(), dst.as_mut_ptr());
+    for j in (0..c4).step_by(4) {
+        for i in (0..r4).step_by(4) {
+            // SAFETY: source rows i..i + 4 ≤ r of columns j..j + 4 ≤ c and destination rows
+            // j..j + 4 ≤ c of columns i..i + 4 ≤ r lie within the extents checked above.
+            unsafe {
+                let t = A::transpose4([
+                    A::loadp(sp.add(j * lds + i)),
+                    A::loadp(sp.add((j + 1) * lds + i)),
+                    A::loadp(sp.add((j + 2) * lds + i)),
+                    A::loadp(sp.add((j + 3) * lds + i)),
+                ]);
+                for (q, tq) in t.into_iter().enumerate() {
+                    A::storep(dp.add((i + q) * ldd + j), tq);
+                }
+            }
         }
     }
     for j in 0..c {
