@@ -288,3 +288,61 @@ fn controller_rejects_bad_inputs_with_typed_errors() {
         WbcSettings { force_limits: ForceLimits { f_min: 30.0, ..ForceLimits::default() }, ..WbcSettings::default() };
     assert!(matches!(WholeBodyController::solo12(bad), Err(WbcError::InvalidParameter(_))));
 }
+
+/// Three stance feet and one swing foot (FR): the swing leg is free, so the QP's foot acceleration
+/// `J v̇ + J̇v` follows the PD reference `p̈_ref + K_p(p_ref − p) + K_d(ṗ_ref − ṗ)`, and the stance contact
+/// points do not accelerate (hard equality). The leg's reaction on the base needs contact forces away
+/// from the MPC's, and its joint accelerations (~30 rad/s²) cost in the posture task: with the
+/// original weights the foot acceleration is within 15 % of the reference (a genuine trade-off); with
+/// the force and posture weights lowered it is within 1 %.
+#[test]
+fn swing_foot_acceleration_follows_the_pd_reference() {
+    let low = WbcSettings { force_weight: 1.0, ..WbcSettings::default() };
+    let low = WbcSettings { posture: quadruped::wbc::TaskGains { weight: 1e-3, ..low.posture }, ..low };
+    for (settings, tol) in [(WbcSettings::default(), 0.15), (low, 0.01)] {
+        swing_case(settings, tol);
+    }
+}
+
+fn swing_case(settings: WbcSettings, tol: f64) {
+    let model = solo12();
+    let mut data = Data::new(&model);
+    let mut wbc = WholeBodyController::solo12(settings).unwrap();
+    let q = q0_standing();
+    let v = [0.0; 18];
+    forward_kinematics(&model, &mut data, &q).unwrap();
+    let fr = model.frame_id(FOOT_FRAMES[1]).unwrap();
+    let p = data.o_m_f[fr].translation - Vector3::new(0.0, 0.0, FOOT_RADIUS);
+    let reference = SwingSample {
+        position: p + Vector3::new(0.01, 0.0, 0.02),
+        velocity: Vector3::new(0.1, 0.0, 0.2),
+        acceleration: Vector3::new(0.5, 0.0, 1.0),
+    };
+    let a_star = reference.acceleration + 100.0 * (reference.position - p) + 20.0 * reference.velocity;
+    let mg = model.total_mass() * 9.81;
+    let input = WbcInput {
+        q: &q,
+        v: &v,
+        contacts: [true, false, true, true],
+        forces: [Vector3::new(0.0, 0.0, mg / 3.0); 4],
+        swing: [reference; 4],
+        base: BaseReference::default(),
+    };
+    let out = wbc.step(&input).unwrap().clone();
+    let a = DVector::from_column_slice(&out.accelerations);
+    // v = 0, so J̇v = 0 and the foot acceleration is J v̇
+    let j = frame_jacobian(&model, &data, fr, ReferenceFrame::LocalWorldAligned).unwrap();
+    let acc = (j.rows(0, 3) * &a).into_owned();
+    let err = (acc - a_star).norm() / a_star.norm();
+    println!("relative swing acceleration error {err:.3} (tolerance {tol})");
+    assert!(err < tol, "swing acceleration {:?} vs reference {:?}", (j.rows(0, 3) * &a).as_slice(), a_star.as_slice());
+    for k in [0, 2, 3] {
+        let fk = model.frame_id(FOOT_FRAMES[k]).unwrap();
+        let j6 = frame_jacobian(&model, &data, fk, ReferenceFrame::LocalWorldAligned).unwrap();
+        let mut jp = DMatrix::zeros(3, 18);
+        shifted_point_jacobian(&j6, &Vector3::new(0.0, 0.0, -FOOT_RADIUS), &mut jp).unwrap();
+        assert!((&jp * &a).amax() < 1e-9, "stance foot {k} accelerates");
+    }
+    assert_eq!(out.forces[1], Vector3::zeros());
+    assert!(out.feet[1].position.z.abs() < 1e-4, "sole at the ground: {}", out.feet[1].position.z);
+}
