@@ -393,14 +393,16 @@ fn box_gains(
     true
 }
 
-/// The node's quadratic model is trusted when `min diag(Vxx) ≥ −max diag|Qxx|`. With `Quu` positive
-/// definite, `Vxx = Qxx − QxuQuu⁻¹Qux` is the Schur complement of `Q`, so it is positive
-/// semidefinite whenever `Q` is; a diagonal entry below `−max|Qxx_ii|` means `Q` is strongly
-/// indefinite or `Quu` nearly singular (huge gains) and would poison every node upstream.
-fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>) -> bool {
+/// The node's quadratic model is trusted when the reduction `r_i = (Qxu Quu⁻¹ Qux)_ii` of every
+/// diagonal entry of `Vxx = Qxx − Qxu Quu⁻¹ Qux` stays below `max(Qxx_ii, 0) + max_j |Qxx_jj|`,
+/// i.e. `Vxx_ii ≥ min(Qxx_ii, 0) − max_j |Qxx_jj|`. With `Quu` positive definite `r_i ≥ 0`, and a
+/// reduction far beyond the scale of `Qxx` means `Quu` is nearly singular (huge gains) and would
+/// poison every node upstream; a `Qxx` that is itself negative (a non-convex state cost, e.g. a
+/// hinge penalty) is left alone, since shifting `Quu` cannot change it.
+fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, preg: f64) -> bool {
     let ndx = vxx.nrows();
     let scale = (0..ndx).fold(0.0f64, |m, i| m.max(nw.q[(i, i)].abs()));
-    (0..ndx).all(|i| vxx[(i, i)] >= -scale)
+    (0..ndx).all(|i| vxx[(i, i)] - preg >= nw.q[(i, i)].min(0.0) - scale)
 }
 
 impl DdpSolver {
@@ -452,7 +454,7 @@ impl DdpSolver {
                 };
                 if ok {
                     value_hessian(nw, vxx_t, &kfb[t], preg);
-                    if convex_enough(nw, vxx_t) {
+                    if convex_enough(nw, vxx_t, preg) {
                         break;
                     }
                 }

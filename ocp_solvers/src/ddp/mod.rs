@@ -54,9 +54,9 @@ impl SolverKind {
 /// backward pass and starting again with a larger `preg` (Crocoddyl may do this several times
 /// per iteration), only the failing node is recomputed, with a node-local shift
 /// `Quu + (preg + μ)·I`, `μ` growing ×10 from `10·max(preg, reg_min)`, and the pass continues.
-/// A node fails when `Quu` is not positive definite or when the resulting `Vxx` has a diagonal
-/// entry below `−max|diag Qxx|` (then `Q` is strongly indefinite or `Quu` nearly singular: the
-/// gains would be huge and every upstream node poisoned). The largest `μ` used becomes the floor
+/// A node fails when `Quu` is not positive definite or when `Qxu Quu⁻¹ Qux` reduces a diagonal
+/// entry of `Vxx` by more than `max(Qxx_ii, 0) + max|diag Qxx|` (then `Quu` is nearly singular:
+/// the gains would be huge and every upstream node poisoned). The largest `μ` used becomes the floor
 /// of `preg` for the next iteration.
 ///
 /// **Box variants**: the box QP is solved at every node in every iteration (the anchor only
