@@ -380,6 +380,27 @@ impl ShootingProblem {
         Ok(std::mem::replace(&mut self.nodes[k], node))
     }
 
+    /// Inserts a running node prepared beforehand before node `k` (`k = T` appends); O(T) moves,
+    /// no allocation within the horizon's capacity.
+    pub fn insert_node(&mut self, k: usize, node: Node) -> Result<()> {
+        if k > self.horizon() {
+            return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
+        }
+        validate_model(node.model.as_ref(), Location::Node(k), self.nx, self.ndx)?;
+        self.nodes.insert(k, node);
+        Ok(())
+    }
+    /// Removes running node `k` and returns it. The last running node cannot be removed.
+    pub fn remove_node(&mut self, k: usize) -> Result<Node> {
+        if k >= self.horizon() {
+            return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
+        }
+        if self.nodes.len() <= 1 {
+            return Err(OcpError::EmptyHorizon);
+        }
+        Ok(self.nodes.remove(k).expect("checked above"))
+    }
+
     /// Validates a single point against node `k` (sizes, finiteness).
     pub fn check_node_point(&self, k: usize, x: &[f64], u: &[f64]) -> Result<()> {
         if k >= self.horizon() {

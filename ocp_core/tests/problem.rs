@@ -178,7 +178,17 @@ fn nodes_can_be_popped_pushed_and_swapped_without_touching_others() {
     );
     let e = pb.push_back_node(Node::new(Arc::new(WrongState))).unwrap_err();
     assert_eq!(e.to_string(), "state nx of running node 3 has size 3, expected 2");
+    pb.insert_node(1, Node::new(other.clone())).unwrap();
+    assert!(Arc::ptr_eq(pb.running_model(1), &other));
+    assert_eq!(pb.horizon(), 4);
+    pb.remove_node(1).unwrap();
+    assert_eq!(pb.horizon(), 3);
+    assert_eq!(
+        pb.insert_node(5, Node::new(other.clone())).err().unwrap(),
+        OcpError::NodeOutOfRange { index: 5, horizon: 3 }
+    );
     let mut one = problem(1);
+    assert_eq!(one.remove_node(0).err().unwrap(), OcpError::EmptyHorizon);
     assert_eq!(one.pop_front_node().err().unwrap(), OcpError::EmptyHorizon);
     assert_eq!(one.pop_back_node().err().unwrap(), OcpError::EmptyHorizon);
 }
