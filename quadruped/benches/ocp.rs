@@ -4,6 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ocp_solvers::Solver;
 use quadruped::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
+use quadruped::planning::BaseVelocity;
 use std::hint::black_box;
 
 fn table_one(c: &mut Criterion) {
@@ -11,9 +12,13 @@ fn table_one(c: &mut Criterion) {
     for kind in OcpKind::ALL {
         let mut mpc = Mpc::new(MpcSettings::new(kind)).expect("valid settings");
         mpc.solve(&sc.input()).expect("solves");
-        let mut cycle = mpc.prepare(&sc.input()).expect("prepares");
+        let mut gait = sc.gait.clone();
+        gait.roll();
+        let next = Scenario::new(gait, 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0)).expect("valid");
+        mpc.prepare(&next.input()).expect("prepares");
+        let (solver, xs, us) = mpc.prepared().expect("prepared");
         c.bench_function(&format!("ddp_iteration/{}", kind.name()), |b| {
-            b.iter(|| black_box(cycle.solver.solve(&cycle.xs, &cycle.us, 1, false, None).expect("solves")))
+            b.iter(|| black_box(solver.solve(xs, us, 1, false, None).expect("solves")))
         });
     }
 }

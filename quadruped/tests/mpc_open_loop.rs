@@ -3,6 +3,7 @@
 //! lateral perturbation while holding its bounds.
 
 use nalgebra::Vector3;
+use ocp_solvers::Solver;
 use quadruped::centroidal::FrictionCone;
 use quadruped::mpc::*;
 use quadruped::planning::*;
@@ -140,4 +141,66 @@ fn dt_ocp_lengthens_the_four_contact_phase_under_a_lateral_push_and_holds_its_bo
     println!("4-contact phase Δt: {calm:.4} s at rest, {pushed:.4} s after a 0.7 m/s lateral push");
     assert!((calm - nominal).abs() < 1e-6);
     assert!(pushed > 1.2 * nominal, "the stance phase must lengthen: {pushed}");
+}
+
+/// Cycles the MPC along its own prediction for two gait periods: from the second cycle on the
+/// horizon is shifted in place, and every cycle's problem is the one a freshly built MPC makes
+/// from the same input (the fresh solution has the same cost in both problems). For the convex or
+/// nearly convex OCPs both also converge to the same forces; the Δt OCP is non-convex (its
+/// solutions depend on the warm start), so only the problems are compared there.
+#[test]
+fn shifting_in_place_matches_a_fresh_build_every_cycle() {
+    for kind in OcpKind::ALL {
+        let mut settings = MpcSettings::new(kind);
+        settings.iterations = 100;
+        let mut persistent = Mpc::new(settings.clone()).unwrap();
+        let mut gait = if kind == OcpKind::DtOptim {
+            Gait::walking_trot(0.32, 0.02).unwrap()
+        } else {
+            Gait::trot(0.32, 0.02).unwrap()
+        };
+        let mut state = standing_state(0.3, 0.0);
+        for cycle in 0..32 {
+            let mut sc = scenario(gait.clone(), state, BaseVelocity::new(0.3, 0.0, 0.0), 16);
+            sc.state = state;
+            let input = MpcInput {
+                state: sc.state,
+                feet: sc.feet,
+                foot_velocity: [[0.0; 2]; 4],
+                gait: &sc.gait,
+                references: &sc.refs,
+                targets: &sc.targets,
+            };
+            let a = persistent.solve(&input).unwrap();
+            assert_eq!(a.shifted, cycle > 0, "{kind:?} cycle {cycle}");
+            let mut fresh = Mpc::new(settings.clone()).unwrap();
+            let b = fresh.solve(&input).unwrap();
+            // same problem: the fresh solution costs the same in both
+            let (sb, _, _) = fresh.prepared().unwrap();
+            let (xb, ub) = (sb.xs().to_vec(), sb.us().to_vec());
+            let cost_fresh = sb.problem_mut().calc(&xb, &ub).unwrap();
+            let (sa, _, _) = persistent.prepared().unwrap();
+            let cost_persistent = sa.problem_mut().calc(&xb, &ub).unwrap();
+            assert!(
+                (cost_fresh - cost_persistent).abs() <= 1e-12 * cost_fresh.abs().max(1.0),
+                "{kind:?} cycle {cycle}: {cost_fresh} vs {cost_persistent}"
+            );
+            if kind != OcpKind::DtOptim {
+                assert!(
+                    a.status.converged() && b.status.converged(),
+                    "{kind:?} cycle {cycle}: {:?} {:?}",
+                    a.status,
+                    b.status
+                );
+                // both stop at |d1 + ½d2| < 1e-9: with the force weight w_f² = 1e-4 the converged forces
+                // are determined to √(2·1e-9 / 1e-4) ≈ 4.5e-3 N; a stale reference would differ by ≫ 0.1 N
+                let diff = a.forces.iter().zip(&b.forces).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                assert!(diff < 5e-3, "{kind:?} cycle {cycle}: forces differ by {diff}");
+            }
+            state = a.predicted[1];
+            state[0] = 0.0; // the local frame follows the base
+            state[1] = 0.0;
+            gait.roll();
+        }
+    }
 }

@@ -31,4 +31,4 @@ pub use force_model::{ForceModel, ForceNodeSpec, ForceWeights, ParamLayout};
 pub use params::{CentroidalParams, ParamsError, FEET};
 pub use shoulder::{ShoulderEval, ShoulderForm, ShoulderPenalty};
 pub use speed::{quintic_velocity_coefficients, FootSpeedPenalty, SpeedEval, SPEED_ALPHAS};
-pub use step_node::{step_node, time_node, StepCost, TimeCost};
+pub use step_node::{step_node, step_node_shared, time_node, time_node_shared, StepCost, TimeCost};

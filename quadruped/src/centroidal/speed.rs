@@ -23,7 +23,7 @@ pub const SPEED_ALPHAS: [f64; 3] = [0.0, 0.5, 1.0];
 /// hinge with `ΔT·V_lim²`, a typo for `ΔT²·V_lim²`), where the travel is `Δ = c + δ − c₀`: the
 /// held foothold `c` plus the step `δ` minus the foot's current position `c₀` (`c₀ = c` for a
 /// step that has not started, which leaves `Δ = δ`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FootSpeedPenalty {
     /// Weight `w`.
     pub weight: f64,

@@ -5,7 +5,7 @@ use super::force_model::ParamLayout;
 use super::speed::FootSpeedPenalty;
 use super::tracking::state_tracking;
 use ocp_core::{ControlBounds, DMatrix, DVector, ParameterUpdate, ParameterUpdateNode, ParametricCost, ParametricData};
-use ocp_core::{OcpError, StateManifold, VectorState};
+use ocp_core::{OcpError, SharedCost, StateManifold, VectorState};
 use std::sync::Arc;
 
 /// Cost of a step node, control `δ` = displacements `(δ_x, δ_y)` of the landing feet:
@@ -14,7 +14,7 @@ use std::sync::Arc;
 ///
 /// (the heuristic is evaluated on the held footholds, all feet, as in the original; the speed
 /// penalty, Δt OCP only, uses the Δt parameter).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct StepCost {
     /// State weights.
     pub state_weights: [f64; 12],
@@ -96,7 +96,7 @@ impl ParametricCost for StepCost {
 
 /// Cost of a time node, control = the new `Δt`: `ℓ = ½‖w_s(x − x*)‖² + ½w_dt²(Δt_new − Δt_ref)²`
 /// (bounds on `Δt_new` are control bounds, enforced by the box solvers).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct TimeCost {
     /// State weights.
     pub state_weights: [f64; 12],
@@ -130,28 +130,44 @@ fn base() -> Arc<dyn StateManifold> {
 /// A step node moving the landing feet: `c_i⁺ = c_i + δ_i` for each landing foot `i` (any subset
 /// of the four feet, in any gait), `x⁺ = x`, Δt unchanged.
 pub fn step_node(cost: StepCost) -> Result<ParameterUpdateNode, OcpError> {
-    let np = cost.layout.np();
-    if !cost.layout.feet {
+    step_node_shared(Arc::new(SharedCost::new(cost)))
+}
+
+/// [`step_node`] with a cost the caller keeps a handle on, to update its references in place
+/// ([`SharedCost::update`]; the landing feet are fixed at construction).
+pub fn step_node_shared(shared: Arc<SharedCost<StepCost>>) -> Result<ParameterUpdateNode, OcpError> {
+    let (layout, landing, n_speed) = shared.with(|c| (c.layout, c.landing.clone(), c.speed.len()));
+    if !layout.feet {
         return Err(OcpError::InvalidArgument("a step node needs the footholds among the parameters".into()));
     }
-    if cost.landing.is_empty() || cost.landing.iter().any(|&i| i >= 4) {
-        return Err(OcpError::InvalidArgument(format!("invalid landing feet {:?}", cost.landing)));
+    if landing.is_empty() || landing.iter().any(|&i| i >= 4) {
+        return Err(OcpError::InvalidArgument(format!("invalid landing feet {landing:?}")));
     }
-    if !cost.speed.is_empty() && cost.speed.len() != cost.landing.len() {
+    if n_speed != 0 && n_speed != landing.len() {
         return Err(OcpError::InvalidArgument("one speed penalty per landing foot is needed".into()));
     }
-    let mut s = DMatrix::zeros(np, 2 * cost.landing.len());
-    for (l, &i) in cost.landing.iter().enumerate() {
+    let mut s = DMatrix::zeros(layout.np(), 2 * landing.len());
+    for (l, &i) in landing.iter().enumerate() {
         s[(2 * i, 2 * l)] = 1.0;
         s[(2 * i + 1, 2 * l + 1)] = 1.0;
     }
-    Ok(ParameterUpdateNode::new(base(), np, ParameterUpdate::Additive(s))?.with_cost(Arc::new(cost)))
+    Ok(ParameterUpdateNode::new(base(), layout.np(), ParameterUpdate::Additive(s))?.with_cost(shared))
 }
 
 /// A time node assigning the integration time of the following phase, `Δt⁺ = u ∈ [dt_min, dt_max]`.
 pub fn time_node(
     layout: ParamLayout,
     cost: TimeCost,
+    dt_min: f64,
+    dt_max: f64,
+) -> Result<ParameterUpdateNode, OcpError> {
+    time_node_shared(layout, Arc::new(SharedCost::new(cost)), dt_min, dt_max)
+}
+
+/// [`time_node`] with a cost the caller keeps a handle on ([`SharedCost::update`]).
+pub fn time_node_shared(
+    layout: ParamLayout,
+    cost: Arc<SharedCost<TimeCost>>,
     dt_min: f64,
     dt_max: f64,
 ) -> Result<ParameterUpdateNode, OcpError> {
@@ -163,6 +179,6 @@ pub fn time_node(
     }
     let bounds = ControlBounds::new(DVector::from_element(1, dt_min), DVector::from_element(1, dt_max))?;
     ParameterUpdateNode::new(base(), layout.np(), ParameterUpdate::Assign(vec![dti]))?
-        .with_cost(Arc::new(cost))
+        .with_cost(cost)
         .with_bounds(bounds)
 }

@@ -1,6 +1,7 @@
 //! `quadruped bench`: Table I of the paper — one DDP iteration of each OCP on the paper's setup.
 
 use crate::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
+use crate::planning::BaseVelocity;
 use ocp_solvers::Solver;
 use serde::Serialize;
 use std::time::Instant;
@@ -28,26 +29,31 @@ pub struct BenchRow {
 
 /// Times `trials` single DDP iterations of `kind` on the Table I scenario (trot, 16 force nodes
 /// of 0.02 s, vx* = 0.3 m/s), warm-started as in an MPC cycle: one full MPC cycle is solved first,
-/// then the next cycle's problem is prepared from its shifted solution and one iteration is timed
-/// repeatedly from that same warm start.
+/// then the gait rolls by one node, the horizon is shifted in place and one iteration is timed
+/// repeatedly from that cycle's shifted warm start.
 pub fn bench_ocp(kind: OcpKind, trials: usize) -> Result<BenchRow, Box<dyn std::error::Error>> {
     let sc = Scenario::table_one(0.3)?;
     let mut mpc = Mpc::new(MpcSettings::new(kind))?;
     mpc.solve(&sc.input())?;
-    let mut cycle = mpc.prepare(&sc.input())?;
+    // the next cycle: gait rolled by one node, horizon shifted in place, shifted warm start
+    let mut gait = sc.gait.clone();
+    gait.roll();
+    let next = Scenario::new(gait, 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0))?;
+    mpc.prepare(&next.input())?;
+    let (solver, xs, us) = mpc.prepared().ok_or("no prepared cycle")?;
     let solver_name = if kind == OcpKind::DtOptim { "box-fddp" } else { "fddp" };
-    cycle.solver.solve(&cycle.xs, &cycle.us, 1, false, None)?;
+    solver.solve(xs, us, 1, false, None)?;
     let mut times = Vec::with_capacity(trials);
     for _ in 0..trials {
         let t = Instant::now();
-        std::hint::black_box(cycle.solver.solve(&cycle.xs, &cycle.us, 1, false, None)?);
+        std::hint::black_box(solver.solve(xs, us, 1, false, None)?);
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let mean = times.iter().sum::<f64>() / trials.max(1) as f64;
     Ok(BenchRow {
         ocp: kind.name(),
-        nodes: cycle.solver.problem().horizon(),
-        nx: cycle.solver.problem().nx(),
+        nodes: solver.problem().horizon(),
+        nx: solver.problem().nx(),
         solver: solver_name,
         trials,
         mean_ms: mean,

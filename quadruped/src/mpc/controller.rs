@@ -1,15 +1,17 @@
-//! The MPC: builds the OCP of the current horizon, warm-starts it from the previous solution
-//! shifted by one node, solves, and returns the forces to apply.
+//! The MPC: keeps one problem and one solver alive, shifts the horizon by one node per cycle with
+//! recycled nodes, updates every node's references in place, warm-starts from the previous
+//! solution shifted by one node, solves, and returns the forces to apply.
 
-use super::layout::{horizon_layout, NodeKind};
+use super::layout::{horizon_layout_into, NodeKind};
 use super::settings::{MpcSettings, OcpKind};
 use crate::centroidal::{
-    step_node, time_node, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm, ParamLayout, StepCost,
-    TimeCost,
+    step_node_shared, time_node_shared, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm,
+    ParamLayout, StepCost, TimeCost,
 };
 use crate::planning::Gait;
-use ocp_core::{ActionModel, DVector, HoldNode, OcpError, ShootingProblem};
+use ocp_core::{DVector, HoldNode, Node, OcpError, SharedCost, ShootingProblem};
 use ocp_solvers::{DdpSolver, SolveStatus, Solver, SolverKind};
+use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -22,25 +24,13 @@ pub struct MpcInput<'a> {
     pub feet: [[f64; 2]; 4],
     /// Current foot velocities (xy) (Δt OCP speed penalty of a foot already flying).
     pub foot_velocity: [[f64; 2]; 4],
-    /// The contact timeline from node 0.
+    /// The contact timeline from node 0 (rolled by the caller by one node per cycle).
     pub gait: &'a Gait,
     /// Reference states `x*[0 ..= n]`.
     pub references: &'a [[f64; 12]],
     /// Foothold of every foot at every node `0 ..= n` (stance: where it stands; swing: where it
     /// will land), e.g. from the footstep heuristic.
     pub targets: &'a [[[f64; 2]; 4]],
-}
-
-/// A cycle's solver (owning the problem) and its warm-start guess.
-pub struct PreparedCycle {
-    /// The solver of this cycle.
-    pub solver: DdpSolver,
-    /// Warm-start states.
-    pub xs: Vec<DVector<f64>>,
-    /// Warm-start controls.
-    pub us: Vec<DVector<f64>>,
-    /// The node sequence.
-    pub layout: Vec<NodeKind>,
 }
 
 /// What the MPC returns.
@@ -65,25 +55,53 @@ pub struct MpcOutput {
     pub phase_dt: Option<f64>,
     /// Every time node of the horizon as `(first force node, optimised Δt)` (Δt OCP).
     pub phase_dts: Vec<(usize, f64)>,
-    /// Wall time of the solve (ms).
+    /// Wall time of the cycle (ms).
     pub solve_ms: f64,
+    /// Whether the horizon was shifted in place (`false`: built anew, e.g. the first cycle).
+    pub shifted: bool,
 }
 
-/// Model predictive controller over one of the four OCPs. Each cycle builds the horizon's nodes
-/// from the gait, references and footholds, warm-starts from the previous solution shifted by one
-/// node (matched node by node, so inserted or removed step/time nodes are handled), and runs
-/// `settings.iterations` iterations of FDDP (box-FDDP for the Δt OCP, whose time nodes are
-/// bounded).
+/// The prepared cycle: the solver and its warm start `(xs, us)`.
+pub type PreparedCycle<'a> = (&'a mut DdpSolver, &'a [DVector<f64>], &'a [DVector<f64>]);
+
+/// A node's typed handle, to update its description in place.
+enum Handle {
+    Force(Arc<ForceModel>),
+    Step(Arc<SharedCost<StepCost>>),
+    Time(Arc<SharedCost<TimeCost>>),
+}
+
+/// The persistent horizon: the solver (owning the problem), the node kinds and handles parallel
+/// to the problem's nodes, recycled nodes, and the warm-start buffers.
+struct Horizon {
+    solver: DdpSolver,
+    entries: VecDeque<(NodeKind, Handle)>,
+    terminal: Arc<ForceModel>,
+    spares: Vec<(NodeKind, Node, Handle)>,
+    x0: DVector<f64>,
+    xs: Vec<DVector<f64>>,
+    us: Vec<DVector<f64>>,
+    spare_us: Vec<DVector<f64>>,
+    /// For each new node, the previous node it continues (alignment buffer).
+    source: Vec<Option<usize>>,
+    /// For each previous node, whether it is kept (alignment buffer).
+    kept: Vec<bool>,
+}
+
+/// Model predictive controller over one of the four OCPs.
 ///
-/// This first version rebuilds the problem every cycle; allocation-free shifting of a persistent
-/// problem is planned (see `docs/mpc.md`).
+/// The first cycle builds the problem and the solver. Every later cycle, with the gait rolled by
+/// one node, drops the nodes that left the horizon (recycled into a pool), appends the new tail
+/// nodes (from the pool when one of the same shape exists), updates every node's contacts,
+/// references and footholds in place ([`ForceModel::update`], [`SharedCost::update`]), sets
+/// `x0`, and warm-starts from the previous solution shifted by one node. If the new horizon is not
+/// the previous one shifted by one node or unchanged (the caller skipped or reset), it is
+/// rebuilt. Runs `settings.iterations` iterations of FDDP (box-FDDP for the Δt OCP).
 pub struct Mpc {
     settings: MpcSettings,
-    previous: Option<Solution>,
+    layout: Vec<NodeKind>,
+    horizon: Option<Horizon>,
 }
-
-/// The previous cycle's node sequence and solution.
-type Solution = (Vec<NodeKind>, Vec<DVector<f64>>, Vec<DVector<f64>>);
 
 fn layout_of(kind: OcpKind) -> ParamLayout {
     match kind {
@@ -93,6 +111,11 @@ fn layout_of(kind: OcpKind) -> ParamLayout {
     }
 }
 
+/// Number of nodes of the flying phase ending at force node `k` for `foot`.
+fn swing_nodes(gait: &Gait, foot: usize, k: usize) -> usize {
+    (0..k).rev().take_while(|&j| !gait.contacts(j)[foot]).count().max(1)
+}
+
 impl Mpc {
     /// An MPC with validated settings.
     pub fn new(settings: MpcSettings) -> Result<Self, OcpError> {
@@ -100,15 +123,26 @@ impl Mpc {
         if settings.nodes == 0 || !(settings.dt > 0.0 && settings.dt.is_finite()) {
             return Err(OcpError::InvalidArgument("the MPC needs at least one node and a positive dt".into()));
         }
-        Ok(Self { settings, previous: None })
+        Ok(Self { settings, layout: Vec::new(), horizon: None })
     }
     /// The settings.
     pub fn settings(&self) -> &MpcSettings {
         &self.settings
     }
-    /// Forgets the warm start.
+    /// Forgets the horizon and the warm start (the next cycle rebuilds).
     pub fn reset(&mut self) {
-        self.previous = None;
+        self.horizon = None;
+    }
+
+    fn force_spec(&self, input: &MpcInput, k: usize, terminal: bool) -> ForceNodeSpec {
+        ForceNodeSpec {
+            contacts: input.gait.contacts(k),
+            x_ref: input.references[k],
+            feet: input.targets[k],
+            heuristic: input.targets[k],
+            dt: self.settings.dt,
+            terminal,
+        }
     }
 
     fn force_model(&self, input: &MpcInput, k: usize, terminal: bool) -> ForceModel {
@@ -117,165 +151,289 @@ impl Mpc {
             OcpKind::Linear => (LeverArm::Reference, Integration::Implicit),
             _ => (LeverArm::State, Integration::Explicit),
         };
-        let spec = ForceNodeSpec {
-            contacts: input.gait.contacts(k),
-            x_ref: input.references[k],
-            feet: input.targets[k],
-            heuristic: input.targets[k],
-            dt: s.dt,
-            terminal,
-        };
-        ForceModel::new(&s.params, &s.weights, layout_of(s.kind), lever, scheme, spec)
+        ForceModel::new(&s.params, &s.weights, layout_of(s.kind), lever, scheme, self.force_spec(input, k, terminal))
     }
 
-    /// Number of nodes of the flying phase ending at force node `k` for `foot`.
-    fn swing_nodes(gait: &Gait, foot: usize, k: usize) -> usize {
-        (0..k).rev().take_while(|&j| !gait.contacts(j)[foot]).count().max(1)
-    }
-
-    fn build(&self, input: &MpcInput, layout: &[NodeKind]) -> Result<ShootingProblem, OcpError> {
+    fn speed_penalty(&self, input: &MpcInput, foot: usize, k: usize) -> FootSpeedPenalty {
         let s = &self.settings;
-        let n = s.nodes;
+        let first = !input.gait.contacts(0)[foot] && (1..k).all(|j| !input.gait.contacts(j)[foot]);
+        FootSpeedPenalty {
+            weight: s.speed_weight,
+            v_lim: s.speed_limit,
+            nodes: swing_nodes(input.gait, foot, k) as f64,
+            v0: if first { input.foot_velocity[foot] } else { [0.0; 2] },
+            a0: [0.0; 2],
+            origin: first.then_some(input.feet[foot]),
+        }
+    }
+
+    /// A new node (allocates; only when the pool has none of this shape).
+    fn new_node(&self, input: &MpcInput, kind: &NodeKind) -> Result<(Node, Handle), OcpError> {
+        let s = &self.settings;
         let pl = layout_of(s.kind);
-        let mut running: Vec<Arc<dyn ActionModel>> = Vec::with_capacity(layout.len());
-        for node in layout {
-            let m: Arc<dyn ActionModel> = match node {
-                NodeKind::Force(k) => Arc::new(HoldNode::new(Arc::new(self.force_model(input, *k, false)))),
-                NodeKind::Step(k, landing) => {
-                    let speed = if pl.dt {
-                        landing
-                            .iter()
-                            .map(|&i| {
-                                let flying_now = !input.gait.contacts(0)[i];
-                                let first = flying_now && (1..*k).all(|j| !input.gait.contacts(j)[i]);
-                                FootSpeedPenalty {
-                                    weight: s.speed_weight,
-                                    v_lim: s.speed_limit,
-                                    nodes: Self::swing_nodes(input.gait, i, *k) as f64,
-                                    v0: if first { input.foot_velocity[i] } else { [0.0; 2] },
-                                    a0: [0.0; 2],
-                                    origin: first.then_some(input.feet[i]),
-                                }
-                            })
-                            .collect()
-                    } else {
-                        vec![]
-                    };
-                    Arc::new(step_node(StepCost {
-                        state_weights: s.weights.state,
-                        x_ref: input.references[*k],
-                        heuristic_weights: s.step_heuristic_weights,
-                        heuristic: input.targets[*k],
-                        step_weights: s.step_weights,
-                        landing: landing.clone(),
-                        speed,
-                        layout: pl,
-                    })?)
-                }
-                NodeKind::Time(k) => Arc::new(time_node(
-                    pl,
-                    TimeCost {
-                        state_weights: s.weights.state,
-                        x_ref: input.references[*k],
-                        dt_weight: s.dt_weight,
-                        dt_ref: s.dt,
-                    },
-                    s.dt * s.dt_bounds.0,
-                    s.dt * s.dt_bounds.1,
-                )?),
-            };
-            running.push(m);
-        }
-        let terminal: Arc<dyn ActionModel> = Arc::new(HoldNode::new(Arc::new(self.force_model(input, n, true))));
-        ShootingProblem::new(self.initial_state(input), running, terminal)
-    }
-
-    fn initial_state(&self, input: &MpcInput) -> DVector<f64> {
-        let pl = layout_of(self.settings.kind);
-        let mut y = input.state.to_vec();
-        if pl.feet {
-            let stance = input.gait.contacts(0);
-            for i in 0..4 {
-                // stance feet stand where they are; a swing foot's parameter starts at its current
-                // position and its step node moves it to the landing point
-                let _ = stance;
-                let f = input.feet[i];
-                y.extend_from_slice(&f);
+        Ok(match kind {
+            NodeKind::Force(k) => {
+                let fm = Arc::new(self.force_model(input, *k, false));
+                (Node::new(Arc::new(HoldNode::new(fm.clone()))), Handle::Force(fm))
             }
-        }
-        if pl.dt {
-            y.push(self.settings.dt);
-        }
-        DVector::from_vec(y)
+            NodeKind::Step(k, mask) => {
+                let landing: Vec<usize> = (0..4).filter(|&i| mask[i]).collect();
+                let speed =
+                    if pl.dt { landing.iter().map(|&i| self.speed_penalty(input, i, *k)).collect() } else { vec![] };
+                let cost = Arc::new(SharedCost::new(StepCost {
+                    state_weights: s.weights.state,
+                    x_ref: input.references[*k],
+                    heuristic_weights: s.step_heuristic_weights,
+                    heuristic: input.targets[*k],
+                    step_weights: s.step_weights,
+                    landing,
+                    speed,
+                    layout: pl,
+                }));
+                (Node::new(Arc::new(step_node_shared(cost.clone())?)), Handle::Step(cost))
+            }
+            NodeKind::Time(k) => {
+                let cost = Arc::new(SharedCost::new(TimeCost {
+                    state_weights: s.weights.state,
+                    x_ref: input.references[*k],
+                    dt_weight: s.dt_weight,
+                    dt_ref: s.dt,
+                }));
+                let node = time_node_shared(pl, cost.clone(), s.dt * s.dt_bounds.0, s.dt * s.dt_bounds.1)?;
+                (Node::new(Arc::new(node)), Handle::Time(cost))
+            }
+        })
     }
 
-    fn default_guess(
-        &self,
-        input: &MpcInput,
-        pb: &ShootingProblem,
-        layout: &[NodeKind],
-    ) -> (Vec<DVector<f64>>, Vec<DVector<f64>>) {
-        let s = &self.settings;
-        let x0 = pb.x0().clone();
-        let mut xs = Vec::with_capacity(layout.len() + 1);
-        let mut us = Vec::with_capacity(layout.len());
-        for node in layout {
-            let mut x = x0.clone();
-            x.rows_mut(0, 12).copy_from_slice(&input.references[node.node()]);
-            xs.push(x);
-            us.push(match node {
-                NodeKind::Force(k) => {
-                    let c = input.gait.contacts(*k);
-                    let nc = c.iter().filter(|b| **b).count().max(1) as f64;
-                    DVector::from_fn(12, |j, _| {
-                        if j % 3 == 2 && c[j / 3] {
-                            s.params.mass * s.params.gravity / nc
-                        } else {
-                            0.0
+    /// Rewrites a node's description for this cycle (no allocation).
+    fn update_node(&self, input: &MpcInput, kind: &NodeKind, handle: &Handle) {
+        match (kind, handle) {
+            (NodeKind::Force(k), Handle::Force(fm)) => fm.update(self.force_spec(input, *k, false)),
+            (NodeKind::Step(k, mask), Handle::Step(c)) => c.update(|c| {
+                c.x_ref = input.references[*k];
+                c.heuristic = input.targets[*k];
+                let mut l = 0;
+                for i in 0..4 {
+                    if mask[i] {
+                        if let Some(p) = c.speed.get_mut(l) {
+                            *p = self.speed_penalty(input, i, *k);
                         }
-                    })
+                        l += 1;
+                    }
                 }
-                NodeKind::Step(_, l) => DVector::zeros(2 * l.len()),
-                NodeKind::Time(_) => DVector::from_element(1, s.dt),
-            });
-        }
-        let mut xt = x0.clone();
-        xt.rows_mut(0, 12).copy_from_slice(&input.references[s.nodes]);
-        xs.push(xt);
-        xs[0].copy_from(&x0);
-        (xs, us)
-    }
-
-    /// Warm start: each node takes the previous solution of the node it was one step earlier.
-    fn warm_start(&self, layout: &[NodeKind], guess: &mut (Vec<DVector<f64>>, Vec<DVector<f64>>)) {
-        let Some((prev, pxs, pus)) = &self.previous else { return };
-        for (j, node) in layout.iter().enumerate() {
-            let earlier = match node {
-                NodeKind::Force(k) => NodeKind::Force(k + 1),
-                NodeKind::Step(k, l) => NodeKind::Step(k + 1, l.clone()),
-                NodeKind::Time(k) => NodeKind::Time(k + 1),
-            };
-            if let Some(i) = prev.iter().position(|p| *p == earlier) {
-                if pus[i].len() == guess.1[j].len() {
-                    guess.1[j].copy_from(&pus[i]);
-                }
-                if j > 0 && pxs[i].len() == guess.0[j].len() {
-                    guess.0[j].copy_from(&pxs[i]);
-                }
-            }
-        }
-        if let (Some(last), Some(prev_last)) = (guess.0.last_mut(), pxs.last()) {
-            if last.len() == prev_last.len() {
-                last.copy_from(prev_last);
-            }
+            }),
+            (NodeKind::Time(k), Handle::Time(c)) => c.update(|c| c.x_ref = input.references[*k]),
+            _ => unreachable!("a node's handle always matches its kind"),
         }
     }
 
-    /// Builds this cycle's problem and solver and the warm-start guess, without solving (the
-    /// benchmark times iterations on it).
-    pub fn prepare(&self, input: &MpcInput) -> Result<PreparedCycle, OcpError> {
+    /// `x0 = [x, c, Δt]`: stance feet stand where they are; a swing foot's parameter starts at
+    /// its current position and its step node moves it to the landing point.
+    fn write_x0(&self, input: &MpcInput, x0: &mut DVector<f64>) {
+        let pl = layout_of(self.settings.kind);
+        x0.as_mut_slice()[..12].copy_from_slice(&input.state);
+        if pl.feet {
+            for i in 0..4 {
+                x0[12 + 2 * i] = input.feet[i][0];
+                x0[13 + 2 * i] = input.feet[i][1];
+            }
+        }
+        if let Some(i) = pl.dt_index() {
+            x0[12 + i] = self.settings.dt;
+        }
+    }
+
+    /// The default control of a node: the weight shared by the stance feet, zero steps, nominal Δt.
+    fn default_control(&self, input: &MpcInput, kind: &NodeKind, u: &mut DVector<f64>) {
         let s = &self.settings;
-        let n = s.nodes;
+        u.fill(0.0);
+        match kind {
+            NodeKind::Force(k) => {
+                let c = input.gait.contacts(*k);
+                let nc = c.iter().filter(|b| **b).count().max(1) as f64;
+                for i in 0..4 {
+                    if c[i] {
+                        u[3 * i + 2] = s.params.mass * s.params.gravity / nc;
+                    }
+                }
+            }
+            NodeKind::Step(..) => {}
+            NodeKind::Time(_) => u[0] = s.dt,
+        }
+    }
+
+    fn build(&mut self, input: &MpcInput) -> Result<(), OcpError> {
+        let s = &self.settings;
+        let nx = 12 + layout_of(s.kind).np();
+        let mut entries = VecDeque::with_capacity(self.layout.len() + 8);
+        let mut nodes = Vec::with_capacity(self.layout.len());
+        for kind in &self.layout {
+            let (node, handle) = self.new_node(input, kind)?;
+            nodes.push(node.model().clone());
+            entries.push_back((kind.clone(), handle));
+        }
+        let terminal = Arc::new(self.force_model(input, s.nodes, true));
+        let mut x0 = DVector::zeros(nx);
+        self.write_x0(input, &mut x0);
+        let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal.clone())))?;
+        let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
+        let mut horizon = Horizon {
+            solver: DdpSolver::new(kind, pb),
+            entries,
+            terminal,
+            spares: Vec::new(),
+            x0,
+            xs: Vec::new(),
+            us: Vec::new(),
+            spare_us: Vec::new(),
+            source: Vec::new(),
+            kept: Vec::new(),
+        };
+        let (xs, us) = (&mut horizon.xs, &mut horizon.us);
+        for kind in &self.layout {
+            let mut x = horizon.x0.clone();
+            x.as_mut_slice()[..12].copy_from_slice(&input.references[kind.node()]);
+            xs.push(x);
+            let mut u = DVector::zeros(kind.nu());
+            self.default_control(input, kind, &mut u);
+            us.push(u);
+        }
+        let mut xt = horizon.x0.clone();
+        xt.as_mut_slice()[..12].copy_from_slice(&input.references[s.nodes]);
+        xs.push(xt);
+        xs[0].copy_from(&horizon.x0);
+        self.horizon = Some(horizon);
+        Ok(())
+    }
+
+    /// Aligns the previous horizon with `self.layout`: each new node continues the previous node
+    /// it was one step earlier (or the same node when the horizon did not move); previous nodes
+    /// that left, or have no counterpart, are removed; new nodes are inserted. Returns false when
+    /// no previous node can be kept.
+    fn align(&self, h: &mut Horizon) -> bool {
+        let old = h.entries.len();
+        let unchanged = old == self.layout.len() && h.entries.iter().zip(&self.layout).all(|((k, _), l)| k == l);
+        h.source.clear();
+        h.kept.clear();
+        h.kept.resize(old, false);
+        if unchanged {
+            h.source.extend((0..old).map(Some));
+            h.kept.iter_mut().for_each(|k| *k = true);
+            return true;
+        }
+        let continues = |i: usize, l: &NodeKind| h.entries[i].0.shifted().as_ref() == Some(l);
+        let mut i = 0;
+        for l in &self.layout {
+            while i < old && h.entries[i].0.shifted().is_none() {
+                i += 1;
+            }
+            if i < old && continues(i, l) {
+                h.source.push(Some(i));
+                h.kept[i] = true;
+                i += 1;
+            } else if i + 1 < old && continues(i + 1, l) {
+                h.source.push(Some(i + 1));
+                h.kept[i + 1] = true;
+                i += 2;
+            } else {
+                h.source.push(None);
+            }
+        }
+        h.kept.iter().any(|k| *k)
+    }
+
+    /// Shifts the persistent horizon to `self.layout` in place; false if it must be rebuilt.
+    fn shift(&mut self, input: &MpcInput) -> Result<bool, OcpError> {
+        let Some(mut h) = self.horizon.take() else { return Ok(false) };
+        if !self.align(&mut h) {
+            return Ok(false);
+        }
+        let old = h.entries.len();
+        // warm start from the previous solution, node by node (before the problem changes)
+        {
+            let (pxs, pus) = (h.solver.xs(), h.solver.us());
+            let have = pxs.len() == old + 1 && pus.len() == old;
+            for j in 0..self.layout.len() {
+                let nu = self.layout[j].nu();
+                if j >= h.us.len() {
+                    h.us.push(DVector::zeros(nu));
+                }
+                if h.us[j].len() != nu {
+                    let fresh = match h.spare_us.iter().position(|v| v.len() == nu) {
+                        Some(i) => h.spare_us.swap_remove(i),
+                        None => DVector::zeros(nu),
+                    };
+                    let old_u = std::mem::replace(&mut h.us[j], fresh);
+                    h.spare_us.push(old_u);
+                }
+                match h.source[j] {
+                    Some(i) if have => h.us[j].copy_from(&pus[i]),
+                    _ => self.default_control(input, &self.layout[j], &mut h.us[j]),
+                }
+            }
+            let nx = h.x0.len();
+            while h.xs.len() < self.layout.len() + 1 {
+                h.xs.push(DVector::zeros(nx));
+            }
+            for j in 0..=self.layout.len() {
+                let src = if j == self.layout.len() { Some(old) } else { h.source[j] };
+                match src {
+                    Some(i) if have => h.xs[j].copy_from(&pxs[i]),
+                    _ => {
+                        let k = self.layout.get(j).map(|l| l.node()).unwrap_or(self.settings.nodes);
+                        if have {
+                            h.xs[j].as_mut_slice()[12..].copy_from_slice(&pxs[old].as_slice()[12..]);
+                        }
+                        h.xs[j].as_mut_slice()[..12].copy_from_slice(&input.references[k]);
+                    }
+                }
+            }
+        }
+        // remove the previous nodes that are not kept (from the back, so indices stay valid)
+        for i in (0..old).rev() {
+            if !h.kept[i] {
+                let node = h.solver.problem_mut().remove_node(i)?;
+                let (kind, handle) = h.entries.remove(i).expect("i < len");
+                h.spares.push((kind, node, handle));
+            }
+        }
+        // insert the new ones (in order, so positions match the layout)
+        for j in 0..self.layout.len() {
+            if h.source[j].is_some() {
+                continue;
+            }
+            let kind = self.layout[j].clone();
+            let (node, handle) = match h.spares.iter().position(|(k, _, _)| k.same_shape(&kind)) {
+                Some(i) => {
+                    let (_, node, handle) = h.spares.swap_remove(i);
+                    (node, handle)
+                }
+                None => self.new_node(input, &kind)?,
+            };
+            h.solver.problem_mut().insert_node(j, node)?;
+            h.entries.insert(j, (kind, handle));
+        }
+        for (e, l) in h.entries.iter_mut().zip(&self.layout) {
+            e.0 = l.clone();
+        }
+        // this cycle's references, contacts and footholds
+        for (kind, handle) in &h.entries {
+            self.update_node(input, kind, handle);
+        }
+        h.terminal.update(self.force_spec(input, self.settings.nodes, true));
+        let mut x0 = std::mem::replace(&mut h.x0, DVector::zeros(0));
+        self.write_x0(input, &mut x0);
+        h.solver.problem_mut().set_x0(x0.as_slice())?;
+        h.xs[0].copy_from(&x0);
+        h.x0 = x0;
+        self.horizon = Some(h);
+        Ok(true)
+    }
+
+    /// Brings the horizon to this cycle (shifting in place when possible) and prepares the warm
+    /// start, without solving; returns whether it was shifted in place.
+    pub fn prepare(&mut self, input: &MpcInput) -> Result<bool, OcpError> {
+        let n = self.settings.nodes;
         if input.references.len() < n + 1 || input.targets.len() < n + 1 {
             return Err(OcpError::InvalidArgument(format!(
                 "the MPC needs {} references and targets, got {} and {}",
@@ -284,23 +442,40 @@ impl Mpc {
                 input.targets.len()
             )));
         }
-        let layout = horizon_layout(s.kind, input.gait, n);
-        let pb = self.build(input, &layout)?;
-        let mut guess = self.default_guess(input, &pb, &layout);
-        self.warm_start(&layout, &mut guess);
-        let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
-        Ok(PreparedCycle { solver: DdpSolver::new(kind, pb), xs: guess.0, us: guess.1, layout })
+        let mut layout = std::mem::take(&mut self.layout);
+        horizon_layout_into(self.settings.kind, input.gait, n, &mut layout);
+        self.layout = layout;
+        if self.shift(input)? {
+            return Ok(true);
+        }
+        self.build(input)?;
+        Ok(false)
+    }
+
+    /// The prepared solver and its warm start (after [`Self::prepare`]), for benchmarks.
+    pub fn prepared(&mut self) -> Option<PreparedCycle<'_>> {
+        let len = self.layout.len();
+        self.horizon.as_mut().map(|h| (&mut h.solver, &h.xs[..len + 1], &h.us[..len]))
     }
 
     /// One MPC cycle.
     pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, OcpError> {
         let t0 = Instant::now();
-        let PreparedCycle { mut solver, xs, us, layout } = self.prepare(input)?;
-        let s = &self.settings;
-        let n = s.nodes;
-        let status = solver.solve(&xs, &us, s.iterations, false, None)?;
+        let shifted = self.prepare(input)?;
+        let iterations = self.settings.iterations;
+        let (solver, xs, us) = self.prepared().expect("prepared above");
+        let status = solver.solve(xs, us, iterations, false, None)?;
         let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let (xs, us) = (solver.xs().to_vec(), solver.us().to_vec());
+        let mut out = self.output(input, status, solve_ms);
+        out.shifted = shifted;
+        Ok(out)
+    }
+
+    fn output(&self, input: &MpcInput, status: SolveStatus, solve_ms: f64) -> MpcOutput {
+        let h = self.horizon.as_ref().expect("solved");
+        let (xs, us) = (h.solver.xs(), h.solver.us());
+        let layout = &self.layout;
+        let n = self.settings.nodes;
         let first_force = layout.iter().position(|n| matches!(n, NodeKind::Force(_))).unwrap_or(0);
         let mut forces = [0.0; 12];
         forces.copy_from_slice(us[first_force].as_slice());
@@ -319,12 +494,12 @@ impl Mpc {
         let mut x = [0.0; 12];
         x.copy_from_slice(&xs[layout.len()].as_slice()[..12]);
         predicted.push(x);
-        let pl = layout_of(s.kind);
+        let pl = layout_of(self.settings.kind);
         let mut footholds = input.targets[0];
         if pl.feet {
             for i in 0..4 {
                 // the foothold held after the first step node moving this foot, else the current one
-                let after = layout.iter().position(|nd| matches!(nd, NodeKind::Step(_, l) if l.contains(&i)));
+                let after = layout.iter().position(|nd| matches!(nd, NodeKind::Step(_, l) if l[i]));
                 let y = &xs[after.map(|j| j + 1).unwrap_or(0)];
                 footholds[i] = [y[12 + 2 * i], y[13 + 2 * i]];
             }
@@ -338,19 +513,18 @@ impl Mpc {
             .enumerate()
             .filter_map(|(j, nd)| if let NodeKind::Time(k) = nd { Some((*k, us[j][0])) } else { None })
             .collect();
-        let out = MpcOutput {
-            phase_dts,
-            force_plan,
+        MpcOutput {
             forces,
             status,
-            iterations: solver.iterations(),
-            cost: solver.cost(),
+            iterations: h.solver.iterations(),
+            cost: h.solver.cost(),
+            force_plan,
             predicted,
             footholds,
             phase_dt,
+            phase_dts,
             solve_ms,
-        };
-        self.previous = Some((layout, xs, us));
-        Ok(out)
+            shifted: false,
+        }
     }
 }

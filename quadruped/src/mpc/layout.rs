@@ -8,8 +8,8 @@ use crate::planning::Gait;
 pub enum NodeKind {
     /// Force node `k` (dynamics over `[k, k+1]`).
     Force(usize),
-    /// Step node before force node `k`: the feet in `landing` touch down at `k`.
-    Step(usize, Vec<usize>),
+    /// Step node before force node `k`: the feet flagged in the mask touch down at `k`.
+    Step(usize, [bool; 4]),
     /// Time node before force node `k`: sets the integration time from `k` on.
     Time(usize),
 }
@@ -21,12 +21,16 @@ impl NodeKind {
             NodeKind::Force(k) | NodeKind::Step(k, _) | NodeKind::Time(k) => *k,
         }
     }
-    /// The same node one MPC step later (index − 1), if it still exists.
+    /// The same node one MPC step later (index − 1), if it still exists (step and time nodes
+    /// only exist before nodes `k ≥ 1`).
     pub fn shifted(&self) -> Option<NodeKind> {
         let k = self.node().checked_sub(1)?;
+        if k == 0 && !matches!(self, NodeKind::Force(_)) {
+            return None;
+        }
         Some(match self {
             NodeKind::Force(_) => NodeKind::Force(k),
-            NodeKind::Step(_, l) => NodeKind::Step(k, l.clone()),
+            NodeKind::Step(_, l) => NodeKind::Step(k, *l),
             NodeKind::Time(_) => NodeKind::Time(k),
         })
     }
@@ -37,6 +41,13 @@ impl NodeKind {
 /// of the current phase) and before every later phase change.
 pub fn horizon_layout(kind: OcpKind, gait: &Gait, n: usize) -> Vec<NodeKind> {
     let mut out = Vec::with_capacity(n + 8);
+    horizon_layout_into(kind, gait, n, &mut out);
+    out
+}
+
+/// [`horizon_layout`] into a reused buffer (no allocation once its capacity suffices).
+pub fn horizon_layout_into(kind: OcpKind, gait: &Gait, n: usize, out: &mut Vec<NodeKind>) {
+    out.clear();
     for k in 0..n {
         if k >= 1 {
             if kind == OcpKind::DtOptim && (k == 1 || gait.contacts(k) != gait.contacts(k - 1)) {
@@ -44,13 +55,30 @@ pub fn horizon_layout(kind: OcpKind, gait: &Gait, n: usize) -> Vec<NodeKind> {
             }
             if matches!(kind, OcpKind::Footstep | OcpKind::DtOptim) {
                 let td = gait.touchdown_nodes(k);
-                let landing: Vec<usize> = (0..4).filter(|&i| td[i]).collect();
-                if !landing.is_empty() {
-                    out.push(NodeKind::Step(k, landing));
+                if td.iter().any(|b| *b) {
+                    out.push(NodeKind::Step(k, td));
                 }
             }
         }
         out.push(NodeKind::Force(k));
     }
-    out
+}
+
+impl NodeKind {
+    /// Same node type and control size (force, time, or step with the same landing feet).
+    pub fn same_shape(&self, other: &NodeKind) -> bool {
+        match (self, other) {
+            (NodeKind::Force(_), NodeKind::Force(_)) | (NodeKind::Time(_), NodeKind::Time(_)) => true,
+            (NodeKind::Step(_, a), NodeKind::Step(_, b)) => a == b,
+            _ => false,
+        }
+    }
+    /// Control size.
+    pub fn nu(&self) -> usize {
+        match self {
+            NodeKind::Force(_) => 12,
+            NodeKind::Step(_, l) => 2 * l.iter().filter(|b| **b).count(),
+            NodeKind::Time(_) => 1,
+        }
+    }
 }

@@ -15,7 +15,7 @@ mod settings;
 mod targets;
 
 pub use controller::{Mpc, MpcInput, MpcOutput, PreparedCycle};
-pub use layout::{horizon_layout, NodeKind};
+pub use layout::{horizon_layout, horizon_layout_into, NodeKind};
 pub use scenario::{Scenario, ScenarioError, NOMINAL_FEET};
 pub use settings::{MpcSettings, OcpKind};
 pub use targets::targets_from_plan;

@@ -73,7 +73,9 @@ impl MpcSettings {
         let iterations = match kind {
             OcpKind::Linear | OcpKind::NonLinear => 3,
             OcpKind::Footstep => 5,
-            OcpKind::DtOptim => 10,
+            // non-smooth speed penalty: under perturbations it needs tens of iterations (the
+            // original ran two stages of up to 100)
+            OcpKind::DtOptim => 30,
         };
         match kind {
             OcpKind::Linear => weights.shoulder = 0.0,
