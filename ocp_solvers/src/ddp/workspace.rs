@@ -74,6 +74,38 @@ pub(crate) struct Workspace {
     pub dx2: DVector<f64>,
     pub xtmp: DVector<f64>,
     pub boxqp: BoxQp,
+    /// Buffers of removed or reshaped nodes, reused when a node of that shape comes back (an MPC
+    /// shifting a horizon of mixed node types reallocates nothing once every shape was seen).
+    spare: Spare,
+}
+
+/// The per-node buffers of one position.
+struct Slot {
+    work: NodeWork,
+    us: DVector<f64>,
+    us_try: DVector<f64>,
+    kfb: DMatrix<f64>,
+    kff: DVector<f64>,
+}
+
+impl Slot {
+    fn new(ndx: usize, nu: usize) -> Self {
+        Self {
+            work: NodeWork::new(ndx, nu),
+            us: DVector::zeros(nu),
+            us_try: DVector::zeros(nu),
+            kfb: DMatrix::zeros(nu, ndx),
+            kff: DVector::zeros(nu),
+        }
+    }
+}
+
+#[derive(Default)]
+struct Spare {
+    slots: Vec<Slot>,
+    states: Vec<DVector<f64>>,
+    tangents: Vec<DVector<f64>>,
+    hessians: Vec<DMatrix<f64>>,
 }
 
 impl Workspace {
@@ -95,6 +127,22 @@ impl Workspace {
             dx2: DVector::zeros(0),
             xtmp: DVector::zeros(0),
             boxqp: BoxQp::new(0),
+            spare: Spare::default(),
+        }
+    }
+
+    fn swap_slot(&mut self, k: usize, slot: &mut Slot) {
+        std::mem::swap(&mut self.nodes[k], &mut slot.work);
+        std::mem::swap(&mut self.us[k], &mut slot.us);
+        std::mem::swap(&mut self.us_try[k], &mut slot.us_try);
+        std::mem::swap(&mut self.kfb[k], &mut slot.kfb);
+        std::mem::swap(&mut self.kff[k], &mut slot.kff);
+    }
+
+    fn take_spare_slot(&mut self, nu: usize) -> Slot {
+        match self.spare.slots.iter().position(|s| s.work.nu == nu) {
+            Some(i) => self.spare.slots.swap_remove(i),
+            None => Slot::new(self.ndx, nu),
         }
     }
 
@@ -113,17 +161,31 @@ impl Workspace {
             changed = true;
         }
         if self.xs.len() != t + 1 {
-            let x0 = problem.x0().clone();
-            self.xs.resize(t + 1, x0.clone());
-            self.xs_try.resize(t + 1, x0);
-            self.fs.resize(t + 1, DVector::zeros(ndx));
-            self.vx.resize(t + 1, DVector::zeros(ndx));
-            self.vxx.resize(t + 1, DMatrix::zeros(ndx, ndx));
-            self.us.truncate(t);
-            self.us_try.truncate(t);
-            self.kfb.truncate(t);
-            self.kff.truncate(t);
-            self.nodes.truncate(t);
+            let sp = &mut self.spare;
+            while self.xs.len() > t + 1 {
+                sp.states.extend(self.xs.pop());
+                sp.states.extend(self.xs_try.pop());
+                sp.tangents.extend(self.fs.pop());
+                sp.tangents.extend(self.vx.pop());
+                sp.hessians.extend(self.vxx.pop());
+            }
+            while self.xs.len() < t + 1 {
+                self.xs.push(sp.states.pop().unwrap_or_else(|| DVector::zeros(nx)));
+                self.xs_try.push(sp.states.pop().unwrap_or_else(|| DVector::zeros(nx)));
+                self.fs.push(sp.tangents.pop().unwrap_or_else(|| DVector::zeros(ndx)));
+                self.vx.push(sp.tangents.pop().unwrap_or_else(|| DVector::zeros(ndx)));
+                self.vxx.push(sp.hessians.pop().unwrap_or_else(|| DMatrix::zeros(ndx, ndx)));
+            }
+            while self.nodes.len() > t {
+                let slot = Slot {
+                    work: self.nodes.pop().expect("len > t"),
+                    us: self.us.pop().expect("parallel"),
+                    us_try: self.us_try.pop().expect("parallel"),
+                    kfb: self.kfb.pop().expect("parallel"),
+                    kff: self.kff.pop().expect("parallel"),
+                };
+                self.spare.slots.push(slot);
+            }
             changed = true;
         }
         let mut max_nu = 0;
@@ -131,18 +193,17 @@ impl Workspace {
             let nu = problem.nu(k);
             max_nu = max_nu.max(nu);
             if k >= self.nodes.len() {
-                self.us.push(DVector::zeros(nu));
-                self.us_try.push(DVector::zeros(nu));
-                self.kfb.push(DMatrix::zeros(nu, ndx));
-                self.kff.push(DVector::zeros(nu));
-                self.nodes.push(NodeWork::new(ndx, nu));
+                let slot = self.take_spare_slot(nu);
+                self.us.push(slot.us);
+                self.us_try.push(slot.us_try);
+                self.kfb.push(slot.kfb);
+                self.kff.push(slot.kff);
+                self.nodes.push(slot.work);
                 changed = true;
             } else if self.nodes[k].nu != nu {
-                self.us[k] = DVector::zeros(nu);
-                self.us_try[k] = DVector::zeros(nu);
-                self.kfb[k] = DMatrix::zeros(nu, ndx);
-                self.kff[k] = DVector::zeros(nu);
-                self.nodes[k] = NodeWork::new(ndx, nu);
+                let mut slot = self.take_spare_slot(nu);
+                self.swap_slot(k, &mut slot);
+                self.spare.slots.push(slot);
                 changed = true;
             }
         }
