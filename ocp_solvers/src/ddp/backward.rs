@@ -9,6 +9,9 @@ use crate::kernels::{
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
 
+/// `ndx` and `nu` of the size-specialised fast paths (the quadruped's OCPs and the benchmark LQR).
+const FAST: usize = 12;
+
 /// Why a backward pass stopped.
 pub(crate) enum BackwardFailure {
     NonFinite(usize),
@@ -48,7 +51,26 @@ fn finite(v: &[f64]) -> bool {
 /// block) and `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀV'x`.
 #[inline(always)]
 fn q_function_generic<A: Arith>(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) {
-    let (ndx, nu) = (d.lx.len(), nw.nu);
+    // the sizes of the quadruped's OCPs: constant sizes through the inlined kernels
+    if d.lx.len() == FAST && nw.nu == FAST {
+        q_function_sized::<A>(nw, d, vx1, vxx1, FAST, FAST);
+    } else {
+        q_function_sized::<A>(nw, d, vx1, vxx1, d.lx.len(), nw.nu);
+    }
+}
+
+/// [`q_function_generic`] with `ndx = d.lx.len()` and `nu = nw.nu` passed in (constants in the
+/// fast path; every slice is length-checked by the kernels).
+#[inline(always)]
+fn q_function_sized<A: Arith>(
+    nw: &mut NodeWork,
+    d: &ActionData,
+    vx1: &DVector<f64>,
+    vxx1: &DMatrix<f64>,
+    ndx: usize,
+    nu: usize,
+) {
+    debug_assert!(ndx == d.lx.len() && nu == nw.nu);
     let nz = ndx + nu;
     let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
     let w = nw.w.as_mut_slice();
@@ -97,8 +119,10 @@ fn panel_gains<A: Arith, const C: usize>(
     shift: f64,
     kfb: &mut DMatrix<f64>,
     kff: &mut DVector<f64>,
+    ndx: usize,
 ) -> bool {
-    let (nu, ndx) = (nw.nu, nw.q.nrows() - nw.nu);
+    let nu = nw.nu;
+    debug_assert_eq!(ndx, nw.q.nrows() - nu);
     let nz = ndx + nu;
     let q = nw.q.as_slice();
     let l = &mut nw.llt.as_mut_slice()[..C * C];
@@ -250,15 +274,18 @@ fn unconstrained_gains_generic<A: Arith>(
     kfb: &mut DMatrix<f64>,
     kff: &mut DVector<f64>,
 ) -> bool {
+    let ndx = nw.q.nrows() - nw.nu;
     match nw.nu.div_ceil(4) * 4 {
         _ if nw.nu > MAX_REGISTER_NU => column_gains::<A>(nw, shift, kfb, kff),
         0 => true,
-        4 => panel_gains::<A, 4>(nw, shift, kfb, kff),
-        8 => panel_gains::<A, 8>(nw, shift, kfb, kff),
-        12 => panel_gains::<A, 12>(nw, shift, kfb, kff),
-        16 => panel_gains::<A, 16>(nw, shift, kfb, kff),
-        20 => panel_gains::<A, 20>(nw, shift, kfb, kff),
-        _ => panel_gains::<A, 24>(nw, shift, kfb, kff),
+        4 => panel_gains::<A, 4>(nw, shift, kfb, kff, ndx),
+        8 => panel_gains::<A, 8>(nw, shift, kfb, kff, ndx),
+        // the fast path: constant sizes
+        12 if nw.nu == FAST && ndx == FAST => panel_gains::<A, 12>(nw, shift, kfb, kff, FAST),
+        12 => panel_gains::<A, 12>(nw, shift, kfb, kff, ndx),
+        16 => panel_gains::<A, 16>(nw, shift, kfb, kff, ndx),
+        20 => panel_gains::<A, 20>(nw, shift, kfb, kff, ndx),
+        _ => panel_gains::<A, 24>(nw, shift, kfb, kff, ndx),
     }
 }
 dispatch!(
@@ -270,7 +297,23 @@ dispatch!(
 /// `Vxx = Qxx − Qxu·K` (lower triangle, mirrored) `+ preg·I`.
 #[inline(always)]
 fn value_hessian_generic<A: Arith>(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) {
-    let (ndx, nu) = (vxx.nrows(), nw.nu);
+    if vxx.nrows() == FAST && nw.nu == FAST {
+        value_hessian_sized::<A>(nw, vxx, kfb, preg, FAST, FAST);
+    } else {
+        value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nw.nu);
+    }
+}
+
+/// [`value_hessian_generic`] with the sizes passed in (constants in the fast path).
+#[inline(always)]
+fn value_hessian_sized<A: Arith>(
+    nw: &NodeWork,
+    vxx: &mut DMatrix<f64>,
+    kfb: &DMatrix<f64>,
+    preg: f64,
+    ndx: usize,
+    nu: usize,
+) {
     let nz = ndx + nu;
     let q = nw.q.as_slice();
     let v = vxx.as_mut_slice();
@@ -289,7 +332,22 @@ dispatch!(
 /// `Vx = Qx − Qxu·k`; returns `Qu·k`.
 #[inline(always)]
 fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64 {
-    let (ndx, nu) = (vx.len(), nw.nu);
+    if vx.len() == FAST && nw.nu == FAST {
+        value_gradient_sized::<A>(nw, vx, kff, FAST, FAST)
+    } else {
+        value_gradient_sized::<A>(nw, vx, kff, vx.len(), nw.nu)
+    }
+}
+
+/// [`value_gradient_generic`] with the sizes passed in (constants in the fast path).
+#[inline(always)]
+fn value_gradient_sized<A: Arith>(
+    nw: &NodeWork,
+    vx: &mut DVector<f64>,
+    kff: &DVector<f64>,
+    ndx: usize,
+    nu: usize,
+) -> f64 {
     let nz = ndx + nu;
     let (q, qv) = (nw.q.as_slice(), nw.qv.as_slice());
     gemm::<A>(
@@ -319,7 +377,22 @@ fn gap_terms_generic<A: Arith>(
     f: &DVector<f64>,
     dx: &mut DVector<f64>,
 ) -> (f64, f64) {
-    let n = vx.len();
+    if vx.len() == FAST {
+        gap_terms_sized::<A>(vx, vxx, f, dx, FAST)
+    } else {
+        gap_terms_sized::<A>(vx, vxx, f, dx, vx.len())
+    }
+}
+
+/// [`gap_terms_generic`] with the size passed in (a constant in the fast path).
+#[inline(always)]
+fn gap_terms_sized<A: Arith>(
+    vx: &mut DVector<f64>,
+    vxx: &DMatrix<f64>,
+    f: &DVector<f64>,
+    dx: &mut DVector<f64>,
+    n: usize,
+) -> (f64, f64) {
     gemm::<A>(dx.as_mut_slice(), n, Init::Zero, vxx.as_slice(), n, f.as_slice(), n, n, n, 1, 1.0, false);
     let (mut vf, mut fvf) = (0.0, 0.0);
     for ((v, &d), &fi) in vx.as_mut_slice().iter_mut().zip(dx.as_slice()).zip(f.as_slice()) {

@@ -15,7 +15,28 @@ fn control_generic<A: Arith>(
     dx: &DVector<f64>,
     alpha: f64,
 ) {
-    let (nu, ndx) = (u.len(), dx.len());
+    if u.len() == 12 && dx.len() == 12 {
+        // the sizes of the quadruped's OCPs: constant sizes through the inlined kernel
+        control_sized::<A>(u, us, kff, kfb, dx, alpha, 12, 12);
+    } else {
+        control_sized::<A>(u, us, kff, kfb, dx, alpha, u.len(), dx.len());
+    }
+}
+
+/// [`control_generic`] with `nu = u.len()` and `ndx = dx.len()` passed in (constants in the fast
+/// path; the kernel checks every slice length).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn control_sized<A: Arith>(
+    u: &mut DVector<f64>,
+    us: &DVector<f64>,
+    kff: &DVector<f64>,
+    kfb: &DMatrix<f64>,
+    dx: &DVector<f64>,
+    alpha: f64,
+    nu: usize,
+    ndx: usize,
+) {
     let u = u.as_mut_slice();
     for ((ui, &ui0), &ki) in u.iter_mut().zip(us.as_slice()).zip(kff.as_slice()) {
         *ui = A::madd(-alpha, ki, ui0);
