@@ -1,0 +1,234 @@
+//! The closed loop of the paper's Fig. 2: gait scheduler → footstep heuristic → MPC (50 Hz) →
+//! whole-body controller (1 kHz) → simulator, with the state fed back from the simulator
+//! (perfect estimation; [`centroidal_state`] is the seam for an estimator).
+
+use crate::mpc::{targets_from_plan, Mpc, MpcInput, MpcSettings, OcpKind};
+use crate::planning::{
+    BaseVelocity, Foot, FootstepInput, FootstepParams, FootstepPlanner, Gait, RampParams, ReferenceParams,
+    ReferenceTrajectory, VelocityCommand,
+};
+use crate::robot::solo12::q0_standing;
+use crate::robot::{center_of_mass, Data, Model};
+use crate::sim::{BuiltinSimulator, SimConfig, Simulator};
+use crate::wbc::{
+    BaseReference, SwingParams, SwingSample, SwingTrajectory, WbcInput, WbcSettings, WholeBodyController,
+};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+use std::time::Instant;
+
+/// One run's settings.
+#[derive(Debug, Clone)]
+pub struct LoopConfig {
+    /// The OCP of the MPC.
+    pub ocp: OcpKind,
+    /// The gait.
+    pub gait: Gait,
+    /// Commanded base velocity after the ramp.
+    pub command: BaseVelocity,
+    /// Ramp of the command (the original's: from 0.96 s at 0.1 m/s² and 0.4 rad/s²).
+    pub ramp: RampParams,
+    /// Simulated time (s).
+    pub duration: f64,
+}
+
+impl LoopConfig {
+    /// A trot of period 0.32 s at `vx` for `duration` seconds with the given OCP.
+    pub fn trot(ocp: OcpKind, vx: f64, duration: f64) -> Result<Self, LoopError> {
+        Ok(Self {
+            ocp,
+            gait: Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?,
+            command: BaseVelocity::new(vx, 0.0, 0.0),
+            ramp: RampParams::default(),
+            duration,
+        })
+    }
+}
+
+/// What a run measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopMetrics {
+    /// Whether the robot fell (simulator fall criteria).
+    pub fell: bool,
+    /// Simulated time reached (s).
+    pub time: f64,
+    /// Mean |v_xy − v_cmd| (m/s) after the ramp ended (and 0.5 s of settling), instantaneous
+    /// base velocity (it includes the trot's oscillation within each step).
+    pub vel_err_mean: f64,
+    /// Mean forward base velocity over the same window (m/s).
+    pub vx_mean: f64,
+    /// Mean and largest MPC cycle time (ms).
+    pub mpc_ms_mean: f64,
+    /// Largest MPC cycle time (ms).
+    pub mpc_ms_max: f64,
+    /// Mean WBC tick time (ms).
+    pub wbc_ms_mean: f64,
+}
+
+/// A failure of one of the layers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("closed loop: {0}")]
+pub struct LoopError(pub String);
+
+fn err(e: impl std::fmt::Display) -> LoopError {
+    LoopError(e.to_string())
+}
+
+/// The centroidal state `[p, rpy, v, ω]` in the local frame L (origin at the base xy, rotated by
+/// the base yaw) and the yaw rotation, from the simulator's configuration and velocity.
+pub fn centroidal_state(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+) -> Result<([f64; 12], Rotation3<f64>), LoopError> {
+    let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
+    let (roll, pitch, yaw) = rot.euler_angles();
+    let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
+    let com = center_of_mass(model, data, q).map_err(err)?;
+    let p = rz.inverse() * Vector3::new(com[0] - q[0], com[1] - q[1], com[2]);
+    let lin = rz.inverse() * (rot * Vector3::new(v[0], v[1], v[2]));
+    let ang = rz.inverse() * (rot * Vector3::new(v[3], v[4], v[5]));
+    Ok(([p[0], p[1], p[2], roll, pitch, 0.0, lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]], rz))
+}
+
+/// Runs the loop from the standing pose.
+pub fn run(config: &LoopConfig) -> Result<LoopMetrics, LoopError> {
+    let mut sim = BuiltinSimulator::solo12(SimConfig::default()).map_err(err)?;
+    sim.reset(&q0_standing(), &[0.0; 18]).map_err(err)?;
+    let mut wbc = WholeBodyController::solo12(WbcSettings::default()).map_err(err)?;
+    let model = wbc.model().clone();
+    let mut data = Data::new(&model);
+    let settings = MpcSettings::new(config.ocp);
+    let (n, dt) = (settings.nodes, settings.dt);
+    let ticks_per_node = (dt / sim.control_period()).round() as usize;
+    let mut mpc = Mpc::new(settings).map_err(err)?;
+    let mut gait = config.gait.clone();
+    let command = VelocityCommand::new(config.command, config.ramp).map_err(err)?;
+    let planner = FootstepPlanner::new(FootstepParams::default()).map_err(err)?;
+    let mut refs = ReferenceTrajectory::new(n, ReferenceParams { dt, ..ReferenceParams::default() }).map_err(err)?;
+    let mut swings: [SwingTrajectory; 4] =
+        std::array::from_fn(|_| SwingTrajectory::new(SwingParams::default(), 0.16).expect("valid defaults"));
+    let mut swing_start = [0usize; 4];
+    let mut swing_sample =
+        [SwingSample { position: Vector3::zeros(), velocity: Vector3::zeros(), acceleration: Vector3::zeros() }; 4];
+    let mut contacts = gait.contacts(0);
+    let mut forces_w = [Vector3::zeros(); 4];
+    let mut landing_w = [[0.0; 2]; 4];
+    let (mut mpc_ms, mut mpc_max, mut mpc_count, mut wbc_ms) = (0.0, 0.0f64, 0usize, 0.0);
+    let (mut err_sum, mut err_n, mut vx_sum) = (0.0, 0usize, 0.0);
+    let steady_from = command.ramp_durations().iter().fold(0.0f64, |m, d| m.max(*d)) + config.ramp.start_time + 0.5;
+    let total = (config.duration / sim.control_period()).round() as usize;
+    let mut fell = false;
+    for tick in 0..total {
+        let (q, v) = (sim.q().to_vec(), sim.v().to_vec());
+        let t = tick as f64 * sim.control_period();
+        if tick % ticks_per_node == 0 {
+            if tick > 0 {
+                gait.roll();
+            }
+            let new_contacts = gait.contacts(0);
+            let (state, rz) = centroidal_state(&model, &mut data, &q, &v)?;
+            let feet_l: [[f64; 2]; 4] = std::array::from_fn(|i| {
+                let p = sim.contacts()[i].position;
+                let l = rz.inverse() * Vector3::new(p[0] - q[0], p[1] - q[1], 0.0);
+                [l[0], l[1]]
+            });
+            let cmd = command.value_at(t);
+            refs.update(&state, cmd).map_err(err)?;
+            let plan = planner
+                .plan(
+                    &gait,
+                    &FootstepInput {
+                        feet: feet_l.map(|f| Vector3::new(f[0], f[1], 0.0)),
+                        velocity: Vector3::new(state[6], state[7], 0.0),
+                        velocity_ref: Vector3::new(cmd.vx, cmd.vy, 0.0),
+                        angular_velocity_ref: Vector3::new(0.0, 0.0, cmd.wz),
+                        com_height: state[2],
+                    },
+                )
+                .map_err(err)?;
+            let targets = targets_from_plan(&plan, n, &feet_l);
+            let t0 = Instant::now();
+            let out = mpc
+                .solve(&MpcInput {
+                    state,
+                    feet: feet_l,
+                    foot_velocity: [[0.0; 2]; 4],
+                    gait: &gait,
+                    references: refs.states(),
+                    targets: &targets,
+                })
+                .map_err(err)?;
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            (mpc_ms, mpc_max, mpc_count) = (mpc_ms + ms, mpc_max.max(ms), mpc_count + 1);
+            forces_w = std::array::from_fn(|i| {
+                rz * Vector3::new(out.forces[3 * i], out.forces[3 * i + 1], out.forces[3 * i + 2])
+            });
+            for foot in Foot::ALL {
+                let i = foot.index();
+                let target = if new_contacts[i] { feet_l[i] } else { out.footholds[i] };
+                let w = rz * Vector3::new(target[0], target[1], 0.0);
+                landing_w[i] = [w[0] + q[0], w[1] + q[1]];
+                if contacts[i] && !new_contacts[i] {
+                    // lift-off: a new swing lasting until the next touchdown
+                    let duration = gait.time_to_touchdown(foot).unwrap_or(gait.swing_duration(foot)).max(dt);
+                    swings[i].restart(duration).map_err(err)?;
+                    swing_start[i] = tick;
+                    let p = sim.contacts()[i].position;
+                    swing_sample[i] =
+                        SwingSample { position: p, velocity: Vector3::zeros(), acceleration: Vector3::zeros() };
+                }
+            }
+            contacts = new_contacts;
+        }
+        for i in 0..4 {
+            if !contacts[i] {
+                let ts = (tick - swing_start[i]) as f64 * sim.control_period();
+                let s = swing_sample[i];
+                let _ = swings[i].replan(
+                    ts.min(swings[i].duration() - 1e-6),
+                    [s.position[0], s.position[1]],
+                    [s.velocity[0], s.velocity[1]],
+                    [s.acceleration[0], s.acceleration[1]],
+                    landing_w[i],
+                );
+                swing_sample[i] = swings[i].sample(ts + sim.control_period());
+            }
+        }
+        let t1 = Instant::now();
+        let out = wbc
+            .step(&WbcInput {
+                q: &q,
+                v: &v,
+                contacts,
+                forces: forces_w,
+                swing: swing_sample,
+                base: BaseReference::default(),
+            })
+            .map_err(err)?;
+        let tau = out.tau;
+        wbc_ms += t1.elapsed().as_secs_f64() * 1e3;
+        sim.step(&tau).map_err(err)?;
+        if t >= steady_from {
+            let cmd = command.value_at(t);
+            let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
+            let lin = rot * Vector3::new(v[0], v[1], v[2]);
+            err_sum += ((lin[0] - cmd.vx).powi(2) + (lin[1] - cmd.vy).powi(2)).sqrt();
+            vx_sum += lin[0];
+            err_n += 1;
+        }
+        if sim.has_fallen() {
+            fell = true;
+            break;
+        }
+    }
+    Ok(LoopMetrics {
+        fell,
+        time: sim.time(),
+        vel_err_mean: if err_n > 0 { err_sum / err_n as f64 } else { f64::NAN },
+        vx_mean: if err_n > 0 { vx_sum / err_n as f64 } else { f64::NAN },
+        mpc_ms_mean: mpc_ms / mpc_count.max(1) as f64,
+        mpc_ms_max: mpc_max,
+        wbc_ms_mean: wbc_ms / total.max(1) as f64,
+    })
+}
