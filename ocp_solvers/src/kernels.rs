@@ -550,30 +550,62 @@ macro_rules! for_each_const {
 
 pub(crate) use for_each_const;
 
+/// Coefficients of [`solve_panel`] from the `C × C` Cholesky factor `l` (column-major, strict
+/// upper triangle unread): `inv[i] = 1/L[i, i]`, `fwd[j][i] = L[i, j]/L[j, j]` (columns scaled)
+/// and `bwd[j][i] = L[i, j]/L[i, i]` (rows scaled); the upper parts of `fwd` and `bwd` are junk.
+/// Scaling once here takes the multiplications off the serial chains of the panel solves.
+#[inline(always)]
+pub(crate) fn panel_factors<A: Arith, const C: usize>(
+    l: &[f64],
+    inv: &mut [f64; C],
+    fwd: &mut [[f64; C]; C],
+    bwd: &mut [[f64; C]; C],
+) {
+    const { assert!(C.is_multiple_of(4) && C <= 24) };
+    let l = &l[..C * C];
+    for (i, v) in inv.iter_mut().enumerate() {
+        *v = 1.0 / l[i * C + i];
+    }
+    for j in 0..C {
+        let s = A::splat(inv[j]);
+        for g in (0..C).step_by(4) {
+            let x = A::load(&l[j * C + g..]);
+            A::store(&mut fwd[j][g..], A::mul(x, s));
+            A::store(&mut bwd[j][g..], A::mul(x, A::load(&inv[g..])));
+        }
+    }
+}
+
 /// Solves `R·(L·Lᵀ) = B` for one 4-row panel held in registers: `y[i]` holds rows of column `i`
-/// of `B` on entry and of `R` on exit; `l` is the `C × C` Cholesky factor (column-major) and
-/// `inv` the reciprocals of its diagonal. `C ≤ 24`.
+/// of `B` on entry and of `R` on exit; `inv`, `fwd` and `bwd` are the [`panel_factors`] of the
+/// `C × C` Cholesky factor `L`. `C ≤ 24`.
 #[inline(always)]
 #[allow(clippy::reversed_empty_ranges)] // `0..J` with the constant `J = 0`
-pub(crate) fn solve_panel<A: Arith, const C: usize>(y: &mut [A::R; C], l: &[f64], inv: &[f64; C]) {
+pub(crate) fn solve_panel<A: Arith, const C: usize>(
+    y: &mut [A::R; C],
+    inv: &[f64; C],
+    fwd: &[[f64; C]; C],
+    bwd: &[[f64; C]; C],
+) {
     const { assert!(C <= 24) };
-    let l = &l[..C * C];
-    // Y·Lᵀ = B, right-looking: once Y[:, i] is final, remove it from the later columns
+    // Y·Lᵀ = B, right-looking on the unscaled u_i = Y[:, i]·L[i, i]: once u_i is final, remove
+    // L[k, i]·Y[:, i] = fwd[i][k]·u_i from the later columns, then scale
     for_each_const!(I in [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23] {
         if I < C {
-            y[I] = A::mul(y[I], A::splat(inv[I]));
             for k in I + 1..C {
-                y[k] = A::fnmadd(A::splat(l[I * C + k]), y[I], y[k]);
+                y[k] = A::fnmadd(A::splat(fwd[I][k]), y[I], y[k]);
             }
+            y[I] = A::mul(y[I], A::splat(inv[I]));
         }
     });
-    // R·L = Y, from the last column
+    // R·L = Y from the last column, on the unscaled v_j = R[:, j]·L[j, j]:
+    // R[:, j]·L[j, k] = bwd[k][j]·v_j
     for_each_const!(J in [23 22 21 20 19 18 17 16 15 14 13 12 11 10 9 8 7 6 5 4 3 2 1 0] {
         if J < C {
-            y[J] = A::mul(y[J], A::splat(inv[J]));
             for k in 0..J {
-                y[k] = A::fnmadd(A::splat(l[k * C + J]), y[J], y[k]);
+                y[k] = A::fnmadd(A::splat(bwd[k][J]), y[J], y[k]);
             }
+            y[J] = A::mul(y[J], A::splat(inv[J]));
         }
     });
 }
@@ -741,16 +773,21 @@ mod tests {
         assert!(cholesky4::<A>(l.as_mut_slice(), 12));
         let l = l.lower_triangle();
         assert!((&l * l.transpose() - &spd).amax() < 1e-12);
-        let mut inv = [0.0; 12];
-        for (i, v) in inv.iter_mut().enumerate() {
-            *v = 1.0 / l[(i, i)];
+        // junk in the strict upper triangle must stay unread
+        let mut lj = l.clone();
+        for j in 1..12 {
+            for i in 0..j {
+                lj[(i, j)] = f64::NAN;
+            }
         }
+        let (mut inv, mut fwd, mut bwd) = ([0.0; 12], [[0.0; 12]; 12], [[0.0; 12]; 12]);
+        panel_factors::<A, 12>(lj.as_slice(), &mut inv, &mut fwd, &mut bwd);
         let bm = DMatrix::from_fn(4, 12, |i, j| if j < 9 { (i + j) as f64 } else { 0.0 });
         let mut y = [A::splat(0.0); 12];
         for (j, yj) in y.iter_mut().enumerate() {
             *yj = A::load(&bm.as_slice()[j * 4..]);
         }
-        solve_panel::<A, 12>(&mut y, l.as_slice(), &inv);
+        solve_panel::<A, 12>(&mut y, &inv, &fwd, &bwd);
         let mut r = DMatrix::zeros(4, 12);
         for (j, yj) in y.iter().enumerate() {
             A::store(&mut r.as_mut_slice()[j * 4..], *yj);

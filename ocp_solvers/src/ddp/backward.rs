@@ -3,8 +3,8 @@
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
-    cholesky, cholesky4, dispatch, for_each_const, gemm, solve_panel, solve_right_llt, symmetrize_from_lower,
-    symmetrize_lower, transpose, Arith, Init,
+    cholesky, cholesky4, dispatch, for_each_const, gemm, panel_factors, solve_panel, solve_right_llt,
+    symmetrize_from_lower, symmetrize_lower, transpose, Arith, Init,
 };
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
@@ -33,18 +33,40 @@ pub(crate) struct Improvement {
     pub max_shift: f64,
 }
 
-/// True when every entry is finite: `0·a` is ±0 for finite `a` and NaN for ±∞ and NaN, summed
-/// over four lanes so that the test vectorises (no early exit: the vectors are short).
-fn finite(v: &[f64]) -> bool {
-    let mut acc = [0.0f64; 4];
-    let mut chunks = v.chunks_exact(4);
-    for c in &mut chunks {
-        for t in 0..4 {
-            acc[t] += 0.0 * c[t];
+/// True when every entry of `a` and `b` is finite: `0·x` is ±0 for finite `x` and NaN for ±∞
+/// and NaN, accumulated on 4-lane registers (no early exit: the vectors are short).
+#[inline(always)]
+fn finite_generic<A: Arith>(a: &[f64], b: &[f64]) -> bool {
+    // four independent accumulators: the test is latency-bound otherwise
+    let z = A::splat(0.0);
+    let mut acc = [z; 4];
+    let mut tail = 0.0;
+    for v in [a, b] {
+        let mut blocks = v.chunks_exact(16);
+        for c in &mut blocks {
+            for (g, ag) in acc.iter_mut().enumerate() {
+                *ag = A::fmadd(z, A::load(&c[4 * g..]), *ag);
+            }
         }
+        let mut chunks = blocks.remainder().chunks_exact(4);
+        for c in &mut chunks {
+            acc[0] = A::fmadd(z, A::load(c), acc[0]);
+        }
+        tail = chunks.remainder().iter().fold(tail, |s, x| A::madd(0.0, *x, s));
     }
-    let tail = chunks.remainder().iter().fold(0.0, |s, a| s + 0.0 * a);
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail == 0.0
+    let mut sum = 0.0;
+    for ag in acc {
+        let mut lanes = [0.0; 4];
+        A::store(&mut lanes, ag);
+        sum += (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+    }
+    sum + tail == 0.0
+}
+dispatch!(finite2, fn(a: &[f64], b: &[f64]) -> bool, finite_generic);
+
+/// True when every entry of `v` is finite.
+fn finite(v: &[f64]) -> bool {
+    finite2(v, &[])
 }
 
 /// `W = V'xx·[Fx Fu]`, `Q = L + [Fx Fu]ᵀW` (lower triangles of `Qxx`, `Quu` and the full `Qxu`
@@ -152,11 +174,8 @@ fn panel_gains<A: Arith, const C: usize>(
     if !cholesky4::<A>(l, C) {
         return false;
     }
-    let l = &*l;
-    let mut inv = [0.0; C];
-    for (i, v) in inv.iter_mut().enumerate() {
-        *v = 1.0 / l[i * C + i];
-    }
+    let (mut inv, mut fwd, mut bwd) = ([0.0; C], [[0.0; C]; C], [[0.0; C]; C]);
+    panel_factors::<A, C>(l, &mut inv, &mut fwd, &mut bwd);
     let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
     assert!(q.len() >= nz * nz && kfb.len() >= nu * ndx);
     let m = ndx + 1;
@@ -195,7 +214,7 @@ fn panel_gains<A: Arith, const C: usize>(
                 }
             }
         }
-        solve_panel::<A, C>(&mut y, l, &inv);
+        solve_panel::<A, C>(&mut y, &inv, &fwd, &bwd);
         if r + 4 <= ndx && nu == C {
             // a full panel of K: four columns r..r+4 of the nu × ndx `kfb`, rows in 4-blocks
             let kp = kfb.as_mut_ptr();
@@ -474,8 +493,12 @@ fn box_gains(
 /// hinge penalty) is left alone, since shifting `Quu` cannot change it.
 fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, preg: f64) -> bool {
     let ndx = vxx.nrows();
-    let scale = (0..ndx).fold(0.0f64, |m, i| m.max(nw.q[(i, i)].abs()));
-    (0..ndx).all(|i| vxx[(i, i)] - preg >= nw.q[(i, i)].min(0.0) - scale)
+    // the diagonals of Qxx (the leading block of the nz × nz `q`) and of Vxx
+    let qd = || nw.q.as_slice().iter().step_by(nw.q.nrows() + 1).take(ndx);
+    let vd = vxx.as_slice().iter().step_by(ndx + 1);
+    let scale = qd().fold(0.0f64, |m, a| m.max(a.abs()));
+    // no early exit (the diagonals are short); `&` keeps NaN failing as before
+    qd().zip(vd).fold(true, |ok, (q, v)| ok & (v - preg >= q.min(0.0) - scale))
 }
 
 impl DdpSolver {
@@ -502,7 +525,7 @@ impl DdpSolver {
             imp.vx_f += vf;
             imp.f_vxx_f += fvf;
         }
-        if !finite(vx[t_end].as_slice()) || !finite(vxx[t_end].as_slice()) {
+        if !finite2(vx[t_end].as_slice(), vxx[t_end].as_slice()) {
             return Err(BackwardFailure::NonFinite(t_end));
         }
 
@@ -559,7 +582,7 @@ impl DdpSolver {
                 imp.vx_f += vf;
                 imp.f_vxx_f += fvf;
             }
-            if !finite(vx_t.as_slice()) || !finite(vxx_t.as_slice()) {
+            if !finite2(vx_t.as_slice(), vxx_t.as_slice()) {
                 return Err(BackwardFailure::NonFinite(t));
             }
         }
