@@ -2,7 +2,7 @@
 
 use super::error::SimError;
 
-/// Contact model parameters (velocity-level time stepping, see [`super::builtin`]).
+/// Contact model parameters (velocity-level time stepping, see [`super::BuiltinSimulator`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactParams {
     /// Radius of the foot spheres (m). Solo-12: 0.016.
