@@ -476,13 +476,13 @@ pub(crate) fn symmetrize_lower<A: Arith>(m: &mut [f64], n: usize) {
 
 /// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix with `n` a multiple
 /// of 4 (left-looking over 4-column blocks, 4×4 register tiles; the upper triangle is scratch).
-/// Returns false on a non-positive or non-finite pivot.
+/// Returns false on a non-positive, subnormal or non-finite pivot.
 #[inline(always)]
 pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
     debug_assert_eq!(n & 3, 0);
     let l = &mut l[..n * n];
     // pivot checks, evaluated once at the end (a bad pivot only makes later entries NaN):
-    // `p > 0` fails for p ≤ 0 and NaN, `0·p` is NaN for p = ±∞
+    // `p ≥ MIN_POSITIVE` fails for p ≤ 0, subnormal p and NaN, `0·p` is NaN for p = ±∞
     let (mut positive, mut inf) = (true, 0.0f64);
     for j0 in (0..n).step_by(4) {
         let mut d = [[0.0f64; 4]; 4];
@@ -504,11 +504,14 @@ pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
                 }
                 for q in 0..4 {
                     let p = d[q][q];
-                    positive &= p > 0.0;
+                    // normal pivots only: 1/p overflows for subnormal p
+                    positive &= p >= f64::MIN_POSITIVE;
                     inf += 0.0 * p;
+                    // 1/√p = √p·(1/p): the square root and the division run in parallel
+                    // (the pivots are the serial chain of the factorisation)
                     let s = p.sqrt();
                     d[q][q] = s;
-                    inv[q] = 1.0 / s;
+                    inv[q] = s * (1.0 / p);
                     for r in q + 1..4 {
                         d[q][r] *= inv[q];
                     }
@@ -795,7 +798,7 @@ mod tests {
         assert!((r * &spd - bm).amax() < 1e-11);
         let mut not_pd = -DMatrix::<f64>::identity(4, 4);
         assert!(!cholesky4::<A>(not_pd.as_mut_slice(), 4));
-        for bad in [f64::INFINITY, f64::NAN, 0.0] {
+        for bad in [f64::INFINITY, f64::NAN, 0.0, 1e-310] {
             let mut m = DMatrix::<f64>::identity(8, 8);
             m[(5, 5)] = bad;
             assert!(!cholesky4::<A>(m.as_mut_slice(), 8), "{bad}");
