@@ -100,7 +100,9 @@ impl DdpSolver {
                 (&a[t], &mut b[0])
             };
             let d = problem.calc_trial(t, xt.as_slice(), u.as_slice());
-            if !d.cost.is_finite() || d.xnext.iter().any(|a| !a.is_finite()) {
+            // 0·a is ±0 for finite a and NaN otherwise: one branch-free reduction
+            let zero = d.xnext.as_slice().iter().fold(0.0 * d.cost, |s, a| s + 0.0 * a);
+            if zero != 0.0 {
                 return None;
             }
             cost += d.cost;
