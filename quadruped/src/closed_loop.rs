@@ -91,8 +91,34 @@ pub fn centroidal_state(
     Ok(([p[0], p[1], p[2], roll, pitch, 0.0, lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]], rz))
 }
 
+/// What the loop reports to an observer after every tick.
+#[derive(Debug, Clone, Copy)]
+pub struct LoopSample<'a> {
+    /// Time after the tick (s).
+    pub time: f64,
+    /// Configuration after the tick.
+    pub q: &'a [f64],
+    /// Velocity after the tick.
+    pub v: &'a [f64],
+    /// Applied joint torques.
+    pub tau: &'a [f64],
+    /// Planned stance flags of the tick.
+    pub contacts: [bool; 4],
+    /// MPC forces of the tick (world axes).
+    pub planned_forces: [Vector3<f64>; 4],
+    /// Simulated contact forces (world axes).
+    pub contact_forces: [Vector3<f64>; 4],
+    /// Commanded base velocity `(vx, vy, ωz)`.
+    pub command: [f64; 3],
+}
+
 /// Runs the loop from the standing pose.
 pub fn run(config: &LoopConfig) -> Result<LoopMetrics, LoopError> {
+    run_observed(config, &mut |_| {})
+}
+
+/// [`run`], calling `observer` after every tick (logging, progress).
+pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) -> Result<LoopMetrics, LoopError> {
     let mut sim = BuiltinSimulator::solo12(SimConfig::default()).map_err(err)?;
     sim.reset(&q0_standing(), &[0.0; 18]).map_err(err)?;
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).map_err(err)?;
@@ -209,6 +235,17 @@ pub fn run(config: &LoopConfig) -> Result<LoopMetrics, LoopError> {
         let tau = out.tau;
         wbc_ms += t1.elapsed().as_secs_f64() * 1e3;
         sim.step(&tau).map_err(err)?;
+        let cmd = command.value_at(t);
+        observer(&LoopSample {
+            time: sim.time(),
+            q: sim.q(),
+            v: sim.v(),
+            tau: &tau,
+            contacts,
+            planned_forces: forces_w,
+            contact_forces: std::array::from_fn(|i| sim.contacts()[i].force),
+            command: [cmd.vx, cmd.vy, cmd.wz],
+        });
         if t >= steady_from {
             let cmd = command.value_at(t);
             let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));

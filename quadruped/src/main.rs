@@ -33,8 +33,52 @@ impl OcpArg {
     }
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum OneOcp {
+    Linear,
+    Nonlinear,
+    Footstep,
+    DtOptim,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GaitArg {
+    Trot,
+    Walk,
+    Pace,
+    Bound,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Walk in the built-in simulator (closed loop: gait, footsteps, MPC, WBC); prints a summary,
+    /// writes a CSV log and summary.json to --out.
+    Walk {
+        /// Which OCP the MPC solves.
+        #[arg(long, value_enum, default_value = "footstep")]
+        ocp: OneOcp,
+        /// Forward velocity command (m/s).
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+        vx: f64,
+        /// Lateral velocity command (m/s).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        vy: f64,
+        /// Yaw-rate command (rad/s).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        wz: f64,
+        /// Gait.
+        #[arg(long, value_enum, default_value = "trot")]
+        gait: GaitArg,
+        /// Simulated seconds.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        duration: f64,
+        /// Output folder.
+        #[arg(long, default_value = "out/walk")]
+        out: std::path::PathBuf,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Table I: time one DDP iteration of each OCP (16 force nodes, dt 0.02 s, trot, vx* = 0.3 m/s).
     Bench {
         /// Which OCP.
@@ -61,6 +105,43 @@ enum Command {
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
+        Command::Walk { ocp, vx, vy, wz, gait, duration, out, json } => {
+            use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
+            let ocp = match ocp {
+                OneOcp::Linear => OcpKind::Linear,
+                OneOcp::Nonlinear => OcpKind::NonLinear,
+                OneOcp::Footstep => OcpKind::Footstep,
+                OneOcp::DtOptim => OcpKind::DtOptim,
+            };
+            let gait = match gait {
+                GaitArg::Trot => GaitChoice::Trot,
+                GaitArg::Walk => GaitChoice::Walk,
+                GaitArg::Pace => GaitChoice::Pace,
+                GaitArg::Bound => GaitChoice::Bound,
+            };
+            let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
+            let s = walk(&opts, !json)?;
+            if json {
+                println!("{}", serde_json::to_string(&s)?);
+            } else {
+                println!(
+                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; mean |v − v_cmd| {:.3} m/s; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
+                    s.ocp,
+                    s.gait,
+                    s.command[0],
+                    s.command[1],
+                    s.command[2],
+                    if s.fell { "FELL" } else { "standing" },
+                    s.duration_s,
+                    s.vel_err_mean,
+                    s.mpc_ms_mean,
+                    s.mpc_ms_max,
+                    s.wbc_ms_mean,
+                    s.wall_s
+                );
+                println!("log: {}/walk.csv, summary: {}/summary.json", out.display(), out.display());
+            }
+        }
         Command::Bench { ocp, trials, json } => {
             if !json {
                 println!(

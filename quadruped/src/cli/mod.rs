@@ -1,3 +1,4 @@
 //! The `quadruped` command line: one file per subcommand.
 
 pub mod bench;
+pub mod walk;

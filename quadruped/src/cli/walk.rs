@@ -1,0 +1,185 @@
+//! `quadruped walk`: one closed-loop run in the built-in simulator, with a progress bar, a human
+//! summary (or JSON) and a CSV log written atomically to the output folder.
+
+use crate::closed_loop::{run_observed, LoopConfig, LoopMetrics, LoopSample};
+use crate::mpc::OcpKind;
+use crate::planning::{BaseVelocity, Gait, RampParams};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The gaits of the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GaitChoice {
+    /// Trot, period 0.32 s.
+    Trot,
+    /// Walk (one foot at a time), period 0.64 s.
+    Walk,
+    /// Pace, period 0.32 s.
+    Pace,
+    /// Bound, period 0.32 s.
+    Bound,
+}
+
+impl GaitChoice {
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            GaitChoice::Trot => "trot",
+            GaitChoice::Walk => "walk",
+            GaitChoice::Pace => "pace",
+            GaitChoice::Bound => "bound",
+        }
+    }
+    fn gait(self) -> Result<Gait, String> {
+        let g = match self {
+            GaitChoice::Trot => Gait::trot(0.32, 0.02),
+            GaitChoice::Walk => Gait::walk(0.64, 0.02),
+            GaitChoice::Pace => Gait::pace(0.32, 0.02),
+            GaitChoice::Bound => Gait::bound(0.32, 0.02),
+        };
+        g.map_err(|e| e.to_string())
+    }
+}
+
+/// What `walk` runs.
+#[derive(Debug, Clone)]
+pub struct WalkOptions {
+    /// The OCP.
+    pub ocp: OcpKind,
+    /// The gait.
+    pub gait: GaitChoice,
+    /// Command after the ramp `(vx, vy, ωz)`.
+    pub command: [f64; 3],
+    /// Simulated seconds.
+    pub duration: f64,
+    /// Output folder (created if missing).
+    pub out: PathBuf,
+}
+
+/// The summary (also the `--json` output).
+#[derive(Debug, Clone, Serialize)]
+pub struct WalkSummary {
+    /// OCP name.
+    pub ocp: &'static str,
+    /// Gait name.
+    pub gait: &'static str,
+    /// Command `(vx, vy, ωz)`.
+    pub command: [f64; 3],
+    /// Simulated time reached (s).
+    pub duration_s: f64,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// Mean |v − v_cmd| after the ramp (m/s).
+    pub vel_err_mean: f64,
+    /// Mean MPC cycle (ms).
+    pub mpc_ms_mean: f64,
+    /// Largest MPC cycle (ms).
+    pub mpc_ms_max: f64,
+    /// Mean WBC tick (ms).
+    pub wbc_ms_mean: f64,
+    /// Wall time (s).
+    pub wall_s: f64,
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
+/// failure never leaves a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+const CSV_EVERY: usize = 10;
+
+fn csv_header() -> String {
+    let mut h = String::from("time,x,y,z,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz");
+    for leg in ["FL", "FR", "HL", "HR"] {
+        for j in ["HAA", "HFE", "KFE"] {
+            let _ = write!(h, ",q_{leg}_{j}");
+        }
+    }
+    for leg in ["FL", "FR", "HL", "HR"] {
+        for j in ["HAA", "HFE", "KFE"] {
+            let _ = write!(h, ",dq_{leg}_{j}");
+        }
+    }
+    for leg in ["FL", "FR", "HL", "HR"] {
+        for j in ["HAA", "HFE", "KFE"] {
+            let _ = write!(h, ",tau_{leg}_{j}");
+        }
+    }
+    for leg in ["FL", "FR", "HL", "HR"] {
+        let _ = write!(h, ",stance_{leg},fx_{leg},fy_{leg},fz_{leg},plan_fx_{leg},plan_fy_{leg},plan_fz_{leg}");
+    }
+    h.push_str(",cmd_vx,cmd_vy,cmd_wz\n");
+    h
+}
+
+fn csv_row(out: &mut String, s: &LoopSample) {
+    let _ = write!(out, "{:.4}", s.time);
+    for v in s.q[..7].iter().chain(&s.v[..6]) {
+        let _ = write!(out, ",{v:.6}");
+    }
+    for v in s.q[7..].iter().chain(&s.v[6..]).chain(s.tau) {
+        let _ = write!(out, ",{v:.6}");
+    }
+    for i in 0..4 {
+        let (f, p) = (s.contact_forces[i], s.planned_forces[i]);
+        let _ = write!(
+            out,
+            ",{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            s.contacts[i] as u8, f[0], f[1], f[2], p[0], p[1], p[2]
+        );
+    }
+    let _ = writeln!(out, ",{:.4},{:.4},{:.4}", s.command[0], s.command[1], s.command[2]);
+}
+
+/// Runs the walk; writes `out/walk.csv` and `out/summary.json`.
+pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
+    if !(opts.duration.is_finite() && opts.duration > 0.0) {
+        return Err(format!("--duration must be positive, got {}", opts.duration).into());
+    }
+    if opts.command.iter().any(|c| !c.is_finite()) {
+        return Err("the velocity command must be finite".into());
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    let config = LoopConfig {
+        ocp: opts.ocp,
+        gait: opts.gait.gait()?,
+        command: BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
+        ramp: RampParams::default(),
+        duration: opts.duration,
+    };
+    let ticks = (opts.duration * 1000.0).round() as u64;
+    let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
+    let mut csv = csv_header();
+    let mut k = 0usize;
+    let t0 = Instant::now();
+    let metrics: LoopMetrics = run_observed(&config, &mut |s| {
+        if k.is_multiple_of(CSV_EVERY) {
+            csv_row(&mut csv, s);
+        }
+        k += 1;
+        if k.is_multiple_of(100) {
+            bar.set_position(k as u64);
+        }
+    })?;
+    bar.finish_and_clear();
+    let summary = WalkSummary {
+        ocp: opts.ocp.name(),
+        gait: opts.gait.name(),
+        command: opts.command,
+        duration_s: metrics.time,
+        fell: metrics.fell,
+        vel_err_mean: metrics.vel_err_mean,
+        mpc_ms_mean: metrics.mpc_ms_mean,
+        mpc_ms_max: metrics.mpc_ms_max,
+        wbc_ms_mean: metrics.wbc_ms_mean,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    write_atomic(&opts.out.join("walk.csv"), csv.as_bytes())?;
+    write_atomic(&opts.out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    Ok(summary)
+}
