@@ -108,6 +108,8 @@ pub struct LoopSample<'a> {
     pub planned_forces: [Vector3<f64>; 4],
     /// Simulated contact forces (world axes).
     pub contact_forces: [Vector3<f64>; 4],
+    /// Foot contact-point positions (world).
+    pub foot_positions: [Vector3<f64>; 4],
     /// Commanded base velocity `(vx, vy, ωz)`.
     pub command: [f64; 3],
 }
@@ -244,6 +246,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
             contacts,
             planned_forces: forces_w,
             contact_forces: std::array::from_fn(|i| sim.contacts()[i].force),
+            foot_positions: std::array::from_fn(|i| sim.contacts()[i].position),
             command: [cmd.vx, cmd.vy, cmd.wz],
         });
         if t >= steady_from {

@@ -37,6 +37,10 @@ fn walk_writes_a_csv_log_and_a_summary() {
         assert!(json.get(key).is_some(), "summary.json lacks {key}");
     }
     assert!(!out.join("walk.tmp").exists());
+    for png in ["velocity.png", "orientation.png", "feet.png", "forces.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{png}");
+    }
     std::fs::remove_dir_all(&out).unwrap();
 }
 

@@ -1,4 +1,5 @@
 //! The `quadruped` command line: one file per subcommand.
 
 pub mod bench;
+pub mod plots;
 pub mod walk;

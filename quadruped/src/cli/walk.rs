@@ -1,6 +1,7 @@
 //! `quadruped walk`: one closed-loop run in the built-in simulator, with a progress bar, a human
-//! summary (or JSON) and a CSV log written atomically to the output folder.
+//! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
+use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
 use crate::planning::{BaseVelocity, Gait, RampParams};
@@ -136,7 +137,7 @@ fn csv_row(out: &mut String, s: &LoopSample) {
     let _ = writeln!(out, ",{:.4},{:.4},{:.4}", s.command[0], s.command[1], s.command[2]);
 }
 
-/// Runs the walk; writes `out/walk.csv` and `out/summary.json`.
+/// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`].
 pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
     if !(opts.duration.is_finite() && opts.duration > 0.0) {
         return Err(format!("--duration must be positive, got {}", opts.duration).into());
@@ -155,11 +156,25 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     let ticks = (opts.duration * 1000.0).round() as u64;
     let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
     let mut csv = csv_header();
+    let mut trace = WalkTrace::default();
     let mut k = 0usize;
     let t0 = Instant::now();
     let metrics: LoopMetrics = run_observed(&config, &mut |s| {
         if k.is_multiple_of(CSV_EVERY) {
             csv_row(&mut csv, s);
+            let rot =
+                nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(s.q[6], s.q[3], s.q[4], s.q[5]));
+            let lin = rot * nalgebra::Vector3::new(s.v[0], s.v[1], s.v[2]);
+            let ang = rot * nalgebra::Vector3::new(s.v[3], s.v[4], s.v[5]);
+            let (r, p, y) = rot.euler_angles();
+            trace.t.push(s.time);
+            trace.vel.push([lin[0], lin[1], ang[2]]);
+            trace.cmd.push(s.command);
+            trace.rpy.push([r, p, y]);
+            trace.foot_z.push(std::array::from_fn(|i| s.foot_positions[i][2]));
+            trace.stance.push(s.contacts);
+            trace.fz.push(std::array::from_fn(|i| s.contact_forces[i][2]));
+            trace.plan_fz.push(std::array::from_fn(|i| s.planned_forces[i][2]));
         }
         k += 1;
         if k.is_multiple_of(100) {
@@ -181,5 +196,6 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     };
     write_atomic(&opts.out.join("walk.csv"), csv.as_bytes())?;
     write_atomic(&opts.out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    write_plots(&opts.out, &trace)?;
     Ok(summary)
 }
