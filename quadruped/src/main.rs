@@ -139,7 +139,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     s.wbc_ms_mean,
                     s.wall_s
                 );
-                println!("log: {}/walk.csv, summary: {}/summary.json", out.display(), out.display());
+                let d = out.display();
+                println!("log: {d}/walk.csv, summary: {d}/summary.json");
+                println!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");
             }
         }
         Command::Bench { ocp, trials, json } => {
