@@ -371,11 +371,11 @@ pub(crate) fn gemm<A: Arith>(
         }
     };
     let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
-    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are 12 rows;
-    // 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers) and for `lower`
-    // products (4-column groups start on the diagonal: 24 instead of 27 register columns of a
-    // 12 × 12 triangle)
-    let nc = if m >= 12 && !lower { 3 } else { 4 };
+    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are more
+    // than 12 rows; 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers;
+    // measured slightly faster at exactly 12 rows) and for `lower` products (4-column groups
+    // start on the diagonal: 24 instead of 27 register columns of a 12 × 12 triangle)
+    let nc = if m > 12 && !lower { 3 } else { 4 };
     let mut j = 0;
     while j < n {
         let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
