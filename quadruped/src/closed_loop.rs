@@ -56,6 +56,9 @@ pub struct LoopMetrics {
     pub vel_err_mean: f64,
     /// Mean forward base velocity over the same window (m/s).
     pub vx_mean: f64,
+    /// Largest distance of the base from where it started, after the first second (m) — the
+    /// drift of a standing run.
+    pub base_drift: f64,
     /// Mean and largest MPC cycle time (ms).
     pub mpc_ms_mean: f64,
     /// Largest MPC cycle time (ms).
@@ -147,6 +150,8 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let steady_from = command.ramp_durations().iter().fold(0.0f64, |m, d| m.max(*d)) + config.ramp.start_time + 0.5;
     let total = (config.duration / sim.control_period()).round() as usize;
     let mut fell = false;
+    let mut base_drift = 0.0f64;
+    let mut base_ref: Option<[f64; 3]> = None;
     for tick in 0..total {
         let (q, v) = (sim.q().to_vec(), sim.v().to_vec());
         let t = tick as f64 * sim.control_period();
@@ -257,6 +262,10 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
             vx_sum += lin[0];
             err_n += 1;
         }
+        if t >= 1.0 {
+            let b = base_ref.get_or_insert([q[0], q[1], q[2]]);
+            base_drift = base_drift.max(((q[0] - b[0]).powi(2) + (q[1] - b[1]).powi(2) + (q[2] - b[2]).powi(2)).sqrt());
+        }
         if sim.has_fallen() {
             fell = true;
             break;
@@ -267,6 +276,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         time: sim.time(),
         vel_err_mean: if err_n > 0 { err_sum / err_n as f64 } else { f64::NAN },
         vx_mean: if err_n > 0 { vx_sum / err_n as f64 } else { f64::NAN },
+        base_drift,
         mpc_ms_mean: mpc_ms / mpc_count.max(1) as f64,
         mpc_ms_max: mpc_max,
         wbc_ms_mean: wbc_ms / total.max(1) as f64,

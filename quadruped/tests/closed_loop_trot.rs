@@ -15,3 +15,14 @@ fn every_ocp_trots_at_0_3_m_s_without_falling() {
         assert!((m.vx_mean - 0.3).abs() < 0.1, "{ocp:?}: mean forward velocity {} m/s", m.vx_mean);
     }
 }
+
+#[test]
+fn standing_in_the_closed_loop_drifts_less_than_a_centimetre_in_10_s() {
+    for ocp in [OcpKind::Linear, OcpKind::Footstep] {
+        let mut cfg = LoopConfig::trot(ocp, 0.0, 10.0).unwrap();
+        cfg.gait = quadruped::planning::Gait::static_stand(0.32, 0.02).unwrap();
+        let m = run(&cfg).unwrap();
+        println!("{ocp:?} standing: {m:?}");
+        assert!(!m.fell && m.base_drift < 0.01, "{ocp:?}: drift {} m", m.base_drift);
+    }
+}
