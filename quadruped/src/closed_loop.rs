@@ -9,7 +9,7 @@ use crate::planning::{
 };
 use crate::robot::solo12::q0_standing;
 use crate::robot::{center_of_mass, Data, Model};
-use crate::sim::{BuiltinSimulator, SimConfig, Simulator};
+use crate::sim::{BaseWrench, BuiltinSimulator, SimConfig, Simulator};
 use crate::wbc::{
     BaseReference, SwingParams, SwingSample, SwingTrajectory, WbcInput, WbcSettings, WholeBodyController,
 };
@@ -29,6 +29,9 @@ pub struct LoopConfig {
     pub ramp: RampParams,
     /// Simulated time (s).
     pub duration: f64,
+    /// An external push on the base, in the base frame (the paper's Figs. 5–6: −165 N lateral for
+    /// 11 ms).
+    pub push: Option<BaseWrench>,
 }
 
 impl LoopConfig {
@@ -40,6 +43,7 @@ impl LoopConfig {
             command: BaseVelocity::new(vx, 0.0, 0.0),
             ramp: RampParams::default(),
             duration,
+            push: None,
         })
     }
 }
@@ -126,6 +130,9 @@ pub fn run(config: &LoopConfig) -> Result<LoopMetrics, LoopError> {
 pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) -> Result<LoopMetrics, LoopError> {
     let mut sim = BuiltinSimulator::solo12(SimConfig::default()).map_err(err)?;
     sim.reset(&q0_standing(), &[0.0; 18]).map_err(err)?;
+    if let Some(push) = config.push {
+        sim.apply_base_wrench(push).map_err(err)?;
+    }
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).map_err(err)?;
     let model = wbc.model().clone();
     let mut data = Data::new(&model);

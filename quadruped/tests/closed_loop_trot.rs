@@ -26,3 +26,23 @@ fn standing_in_the_closed_loop_drifts_less_than_a_centimetre_in_10_s() {
         assert!(!m.fell && m.base_drift < 0.01, "{ocp:?}: drift {} m", m.base_drift);
     }
 }
+
+#[test]
+fn footstep_and_dt_ocps_recover_from_the_papers_lateral_push_while_trotting_in_place() {
+    // −165 N for 11 ms on the base (Δv ≈ 0.73 m/s), Figs. 5–6 of the paper, at t = 2 s
+    use nalgebra::Vector3;
+    use quadruped::sim::{BaseWrench, WrenchFrame};
+    for ocp in [OcpKind::Footstep, OcpKind::DtOptim] {
+        let mut cfg = LoopConfig::trot(ocp, 0.0, 5.0).unwrap();
+        cfg.push = Some(BaseWrench {
+            force: Vector3::new(0.0, -165.0, 0.0),
+            torque: Vector3::zeros(),
+            frame: WrenchFrame::Base,
+            start: 2.0,
+            duration: 0.011,
+        });
+        let m = run(&cfg).unwrap();
+        println!("{ocp:?} pushed: {m:?}");
+        assert!(!m.fell, "{ocp:?} fell at t = {} s after the push", m.time);
+    }
+}

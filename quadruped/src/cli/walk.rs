@@ -152,6 +152,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         command: BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
         ramp: RampParams::default(),
         duration: opts.duration,
+        push: None,
     };
     let ticks = (opts.duration * 1000.0).round() as u64;
     let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
