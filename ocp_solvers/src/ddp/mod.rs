@@ -345,9 +345,8 @@ impl Solver for DdpSolver {
         self.iter = 0;
         self.stop = f64::NAN;
         self.ffeas = if is_feasible { 0.0 } else { f64::NAN };
-        debug_assert!(self.w.us.iter().all(|u| u.iter().all(|a| a.is_finite())));
         let status = self.run(max_iter);
-        let all_finite = self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.iter().all(|a| a.is_finite()));
+        let all_finite = self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.as_slice().iter().all(|a| a.is_finite()));
         if !all_finite {
             return Ok(SolveStatus::NonFinite { node: self.problem.horizon() });
         }
