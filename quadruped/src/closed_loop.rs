@@ -60,6 +60,8 @@ pub struct LoopMetrics {
     pub vel_err_mean: f64,
     /// Mean forward base velocity over the same window (m/s).
     pub vx_mean: f64,
+    /// Mean |ω_z − ω_z,cmd| over the same window (rad/s).
+    pub yaw_rate_err_mean: f64,
     /// Largest distance of the base from where it started, after the first second (m) — the
     /// drift of a standing run.
     pub base_drift: f64,
@@ -153,7 +155,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let mut forces_w = [Vector3::zeros(); 4];
     let mut landing_w = [[0.0; 2]; 4];
     let (mut mpc_ms, mut mpc_max, mut mpc_count, mut wbc_ms) = (0.0, 0.0f64, 0usize, 0.0);
-    let (mut err_sum, mut err_n, mut vx_sum) = (0.0, 0usize, 0.0);
+    let (mut err_sum, mut err_n, mut vx_sum, mut wz_err) = (0.0, 0usize, 0.0, 0.0);
     let steady_from = command.ramp_durations().iter().fold(0.0f64, |m, d| m.max(*d)) + config.ramp.start_time + 0.5;
     let total = (config.duration / sim.control_period()).round() as usize;
     let mut fell = false;
@@ -267,6 +269,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
             let lin = rot * Vector3::new(v[0], v[1], v[2]);
             err_sum += ((lin[0] - cmd.vx).powi(2) + (lin[1] - cmd.vy).powi(2)).sqrt();
             vx_sum += lin[0];
+            wz_err += ((rot * Vector3::new(v[3], v[4], v[5]))[2] - cmd.wz).abs();
             err_n += 1;
         }
         if t >= 1.0 {
@@ -283,6 +286,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         time: sim.time(),
         vel_err_mean: if err_n > 0 { err_sum / err_n as f64 } else { f64::NAN },
         vx_mean: if err_n > 0 { vx_sum / err_n as f64 } else { f64::NAN },
+        yaw_rate_err_mean: if err_n > 0 { wz_err / err_n as f64 } else { f64::NAN },
         base_drift,
         mpc_ms_mean: mpc_ms / mpc_count.max(1) as f64,
         mpc_ms_max: mpc_max,

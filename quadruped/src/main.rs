@@ -125,7 +125,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 println!("{}", serde_json::to_string(&s)?);
             } else {
                 println!(
-                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; mean |v − v_cmd| {:.3} m/s; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
+                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; mean |v − v_cmd| {:.3} m/s, |ωz − ωz_cmd| {:.3} rad/s; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
                     s.ocp,
                     s.gait,
                     s.command[0],
@@ -134,6 +134,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     if s.fell { "FELL" } else { "standing" },
                     s.duration_s,
                     s.vel_err_mean,
+                    s.yaw_rate_err_mean,
                     s.mpc_ms_mean,
                     s.mpc_ms_max,
                     s.wbc_ms_mean,

@@ -72,8 +72,10 @@ pub struct WalkSummary {
     pub duration_s: f64,
     /// Whether the robot fell.
     pub fell: bool,
-    /// Mean |v − v_cmd| after the ramp (m/s).
+    /// Mean |v − v_cmd| after the ramp (m/s), horizontal base velocity.
     pub vel_err_mean: f64,
+    /// Mean |ω_z − ω_z,cmd| after the ramp (rad/s).
+    pub yaw_rate_err_mean: f64,
     /// Mean MPC cycle (ms).
     pub mpc_ms_mean: f64,
     /// Largest MPC cycle (ms).
@@ -190,6 +192,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         duration_s: metrics.time,
         fell: metrics.fell,
         vel_err_mean: metrics.vel_err_mean,
+        yaw_rate_err_mean: metrics.yaw_rate_err_mean,
         mpc_ms_mean: metrics.mpc_ms_mean,
         mpc_ms_max: metrics.mpc_ms_max,
         wbc_ms_mean: metrics.wbc_ms_mean,
