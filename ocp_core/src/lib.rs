@@ -12,6 +12,7 @@
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
 //! | proving hot paths allocation-free in tests | [`alloc_count`] |
+//! | run-time AVX2/FMA selection for vectorised kernels | [`simd`] |
 //!
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
 //! solvers view them as faer matrices without copying.
@@ -27,6 +28,7 @@ pub mod error;
 pub mod linalg;
 pub mod parametric;
 pub mod problem;
+pub mod simd;
 pub mod state;
 
 pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds};

@@ -263,18 +263,7 @@ fn dot<L: Lanes>(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-/// True when the CPU has AVX2 and FMA (the feature test is cached by `std`).
-#[inline]
-fn fma_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
+use ocp_core::simd::fma_available;
 
 const LOCATION: Location = Location::Item("the LQR model");
 

@@ -5,8 +5,6 @@
 //!
 //! All matrices are column-major slices: entry `(i, j)` of an `r × c` matrix is `m[j·r + i]`.
 
-use std::sync::OnceLock;
-
 /// Arithmetic of the kernels on 4-lane registers: AVX2 + FMA intrinsics, or plain arrays.
 pub(crate) trait Arith {
     /// A 4-lane register.
@@ -159,20 +157,7 @@ impl Arith for Plain {
     }
 }
 
-/// True when the AVX2 + FMA instantiation can run on this CPU.
-pub(crate) fn fma_available() -> bool {
-    static FMA: OnceLock<bool> = OnceLock::new();
-    *FMA.get_or_init(|| {
-        #[cfg(target_arch = "x86_64")]
-        {
-            std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            false
-        }
-    })
-}
+pub(crate) use ocp_core::simd::fma_available;
 
 /// Copies the strict lower triangle of a square matrix into its upper triangle.
 #[inline]
