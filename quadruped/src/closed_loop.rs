@@ -19,8 +19,8 @@ use std::time::Instant;
 /// One run's settings.
 #[derive(Debug, Clone)]
 pub struct LoopConfig {
-    /// The OCP of the MPC.
-    pub ocp: OcpKind,
+    /// The MPC's settings (which OCP, weights, iterations); [`MpcSettings::new`] gives the defaults.
+    pub mpc: MpcSettings,
     /// The gait.
     pub gait: Gait,
     /// Commanded base velocity after the ramp.
@@ -35,18 +35,28 @@ pub struct LoopConfig {
 }
 
 impl LoopConfig {
+    /// A run of `gait` under `command` for `duration` seconds with the default settings of `ocp`
+    /// and the original's ramp.
+    pub fn new(ocp: OcpKind, gait: Gait, command: BaseVelocity, duration: f64) -> Self {
+        Self { mpc: MpcSettings::new(ocp), gait, command, ramp: RampParams::default(), duration, push: None }
+    }
+
     /// A trot of period 0.32 s at `vx` for `duration` seconds with the given OCP.
     pub fn trot(ocp: OcpKind, vx: f64, duration: f64) -> Result<Self, LoopError> {
-        Ok(Self {
-            ocp,
-            gait: Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?,
-            command: BaseVelocity::new(vx, 0.0, 0.0),
-            ramp: RampParams::default(),
-            duration,
-            push: None,
-        })
+        let gait = Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?;
+        Ok(Self::new(ocp, gait, BaseVelocity::new(vx, 0.0, 0.0), duration))
+    }
+
+    /// The time (s) from which the metrics average: the end of the slowest ramp plus
+    /// [`SETTLING_TIME`].
+    pub fn steady_from(&self) -> Result<f64, LoopError> {
+        let command = VelocityCommand::new(self.command, self.ramp).map_err(err)?;
+        Ok(command.ramp_durations().iter().fold(0.0f64, |m, d| m.max(*d)) + self.ramp.start_time + SETTLING_TIME)
     }
 }
+
+/// Seconds after the end of the ramp before the metrics start averaging.
+pub const SETTLING_TIME: f64 = 0.5;
 
 /// What a run measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,11 +65,18 @@ pub struct LoopMetrics {
     pub fell: bool,
     /// Simulated time reached (s).
     pub time: f64,
-    /// Mean |v_xy − v_cmd| (m/s) after the ramp ended (and 0.5 s of settling), instantaneous
-    /// base velocity (it includes the trot's oscillation within each step).
+    /// Mean |v_xy − v_cmd| (m/s) after the ramp ended (and [`SETTLING_TIME`]), instantaneous
+    /// base velocity in the heading frame (yaw only), so it includes the trot's oscillation within
+    /// each step.
     pub vel_err_mean: f64,
-    /// Mean forward base velocity over the same window (m/s).
+    /// Mean forward base velocity over the same window, heading frame (m/s).
     pub vx_mean: f64,
+    /// Mean lateral base velocity over the same window, heading frame (m/s).
+    pub vy_mean: f64,
+    /// Mean yaw rate over the same window (rad/s).
+    pub wz_mean: f64,
+    /// Seconds of the averaging window actually simulated (0 if the run ended before it).
+    pub steady_time: f64,
     /// Mean |ω_z − ω_z,cmd| over the same window (rad/s).
     pub yaw_rate_err_mean: f64,
     /// Largest distance of the base from where it started, after the first second (m) — the
@@ -138,7 +155,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).map_err(err)?;
     let model = wbc.model().clone();
     let mut data = Data::new(&model);
-    let settings = MpcSettings::new(config.ocp);
+    let settings = config.mpc.clone();
     let (n, dt) = (settings.nodes, settings.dt);
     let ticks_per_node = (dt / sim.control_period()).round() as usize;
     let mut mpc = Mpc::new(settings).map_err(err)?;
@@ -148,15 +165,20 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let mut refs = ReferenceTrajectory::new(n, ReferenceParams { dt, ..ReferenceParams::default() }).map_err(err)?;
     let mut swings: [SwingTrajectory; 4] =
         std::array::from_fn(|_| SwingTrajectory::new(SwingParams::default(), 0.16).expect("valid defaults"));
-    let mut swing_start = [0usize; 4];
+    // swing time of each foot in nominal seconds (it runs at `rate` × real time)
+    let mut swing_time = [0.0f64; 4];
     let mut swing_sample =
         [SwingSample { position: Vector3::zeros(), velocity: Vector3::zeros(), acceleration: Vector3::zeros() }; 4];
+    let mut swing_ref = swing_sample;
+    // nominal node time per real time: 1, or dt / Δt* for the current phase under the Δt OCP
+    let (mut rate, mut clock) = (1.0f64, 0.0f64);
     let mut contacts = gait.contacts(0);
     let mut forces_w = [Vector3::zeros(); 4];
     let mut landing_w = [[0.0; 2]; 4];
     let (mut mpc_ms, mut mpc_max, mut mpc_count, mut wbc_ms) = (0.0, 0.0f64, 0usize, 0.0);
-    let (mut err_sum, mut err_n, mut vx_sum, mut wz_err) = (0.0, 0usize, 0.0, 0.0);
-    let steady_from = command.ramp_durations().iter().fold(0.0f64, |m, d| m.max(*d)) + config.ramp.start_time + 0.5;
+    let (mut err_sum, mut err_n, mut wz_err) = (0.0, 0usize, 0.0);
+    let mut vel_sum = [0.0; 3];
+    let steady_from = config.steady_from()?;
     let total = (config.duration / sim.control_period()).round() as usize;
     let mut fell = false;
     let mut base_drift = 0.0f64;
@@ -166,7 +188,13 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         let t = tick as f64 * sim.control_period();
         if tick % ticks_per_node == 0 {
             if tick > 0 {
-                gait.roll();
+                // the gait advances in nominal nodes: one per cycle, or `rate` when the Δt OCP
+                // re-timed the current phase
+                clock += rate;
+                while clock >= 1.0 - 1e-9 {
+                    gait.roll();
+                    clock -= 1.0;
+                }
             }
             let new_contacts = gait.contacts(0);
             let (state, rz) = centroidal_state(&model, &mut data, &q, &v)?;
@@ -203,6 +231,9 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                 .map_err(err)?;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             (mpc_ms, mpc_max, mpc_count) = (mpc_ms + ms, mpc_max.max(ms), mpc_count + 1);
+            if let Some(d) = out.phase_dt.filter(|d| d.is_finite() && *d > 0.0) {
+                rate = dt / d;
+            }
             forces_w = std::array::from_fn(|i| {
                 rz * Vector3::new(out.forces[3 * i], out.forces[3 * i + 1], out.forces[3 * i + 2])
             });
@@ -215,7 +246,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                     // lift-off: a new swing lasting until the next touchdown
                     let duration = gait.time_to_touchdown(foot).unwrap_or(gait.swing_duration(foot)).max(dt);
                     swings[i].restart(duration).map_err(err)?;
-                    swing_start[i] = tick;
+                    swing_time[i] = 0.0;
                     let p = sim.contacts()[i].position;
                     swing_sample[i] =
                         SwingSample { position: p, velocity: Vector3::zeros(), acceleration: Vector3::zeros() };
@@ -225,7 +256,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         }
         for i in 0..4 {
             if !contacts[i] {
-                let ts = (tick - swing_start[i]) as f64 * sim.control_period();
+                let ts = swing_time[i];
                 let s = swing_sample[i];
                 let _ = swings[i].replan(
                     ts.min(swings[i].duration() - 1e-6),
@@ -234,7 +265,15 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                     [s.acceleration[0], s.acceleration[1]],
                     landing_w[i],
                 );
-                swing_sample[i] = swings[i].sample(ts + sim.control_period());
+                swing_time[i] += sim.control_period() * rate;
+                swing_sample[i] = swings[i].sample(swing_time[i]);
+                // derivatives in real time
+                let s = swing_sample[i];
+                swing_ref[i] = SwingSample {
+                    position: s.position,
+                    velocity: s.velocity * rate,
+                    acceleration: s.acceleration * (rate * rate),
+                };
             }
         }
         let t1 = Instant::now();
@@ -244,7 +283,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                 v: &v,
                 contacts,
                 forces: forces_w,
-                swing: swing_sample,
+                swing: swing_ref,
                 base: BaseReference::default(),
             })
             .map_err(err)?;
@@ -266,10 +305,12 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         if t >= steady_from {
             let cmd = command.value_at(t);
             let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
-            let lin = rot * Vector3::new(v[0], v[1], v[2]);
+            let heading = Rotation3::from_axis_angle(&Vector3::z_axis(), rot.euler_angles().2);
+            let lin = heading.inverse() * (rot * Vector3::new(v[0], v[1], v[2]));
+            let wz = (rot * Vector3::new(v[3], v[4], v[5]))[2];
             err_sum += ((lin[0] - cmd.vx).powi(2) + (lin[1] - cmd.vy).powi(2)).sqrt();
-            vx_sum += lin[0];
-            wz_err += ((rot * Vector3::new(v[3], v[4], v[5]))[2] - cmd.wz).abs();
+            wz_err += (wz - cmd.wz).abs();
+            vel_sum = [vel_sum[0] + lin[0], vel_sum[1] + lin[1], vel_sum[2] + wz];
             err_n += 1;
         }
         if t >= 1.0 {
@@ -285,7 +326,10 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         fell,
         time: sim.time(),
         vel_err_mean: if err_n > 0 { err_sum / err_n as f64 } else { f64::NAN },
-        vx_mean: if err_n > 0 { vx_sum / err_n as f64 } else { f64::NAN },
+        vx_mean: if err_n > 0 { vel_sum[0] / err_n as f64 } else { f64::NAN },
+        vy_mean: if err_n > 0 { vel_sum[1] / err_n as f64 } else { f64::NAN },
+        wz_mean: if err_n > 0 { vel_sum[2] / err_n as f64 } else { f64::NAN },
+        steady_time: err_n as f64 * sim.control_period(),
         yaw_rate_err_mean: if err_n > 0 { wz_err / err_n as f64 } else { f64::NAN },
         base_drift,
         mpc_ms_mean: mpc_ms / mpc_count.max(1) as f64,

@@ -4,7 +4,7 @@
 use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
-use crate::planning::{BaseVelocity, Gait, RampParams};
+use crate::planning::{BaseVelocity, Gait};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -33,7 +33,8 @@ impl GaitChoice {
             GaitChoice::Bound => "bound",
         }
     }
-    fn gait(self) -> Result<Gait, String> {
+    /// The gait.
+    pub fn gait(self) -> Result<Gait, String> {
         let g = match self {
             GaitChoice::Trot => Gait::trot(0.32, 0.02),
             GaitChoice::Walk => Gait::walk(0.64, 0.02),
@@ -148,14 +149,12 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         return Err("the velocity command must be finite".into());
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
-    let config = LoopConfig {
-        ocp: opts.ocp,
-        gait: opts.gait.gait()?,
-        command: BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
-        ramp: RampParams::default(),
-        duration: opts.duration,
-        push: None,
-    };
+    let config = LoopConfig::new(
+        opts.ocp,
+        opts.gait.gait()?,
+        BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
+        opts.duration,
+    );
     let ticks = (opts.duration * 1000.0).round() as u64;
     let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
     let mut csv = csv_header();

@@ -71,7 +71,10 @@ impl MpcSettings {
         let mut weights = ForceWeights::default();
         let mut params = CentroidalParams::default();
         let iterations = match kind {
-            OcpKind::Linear | OcpKind::NonLinear => 3,
+            // at most; the solver stops at convergence. The paper's 3 are enough between contact
+            // switches, but right after one the warm start needs up to 4 (with 3 the robot
+            // sinks and falls laterally: measured)
+            OcpKind::Linear | OcpKind::NonLinear => 10,
             OcpKind::Footstep => 5,
             // non-smooth speed penalty: under perturbations it needs tens of iterations (the
             // original ran two stages of up to 100)
