@@ -6,6 +6,7 @@
 //! - [`cli`]: the subcommands of the `quadruped` binary.
 //! - [`mpc`]: the model predictive controller over the four OCPs.
 //! - [`robot`]: rigid-body model (kinematic tree, Solo-12 description), kinematics and dynamics.
+//! - [`study`]: the paper's experiments (viable regions, push recovery) and the study report.
 //! - [`sim`]: the [`sim::Simulator`] interface and the built-in point-foot physics simulator.
 //! - [`wbc`]: the 1 kHz whole-body controller (swing trajectories, inverse-dynamics QP, joint PD).
 
@@ -17,4 +18,5 @@ pub mod mpc;
 pub mod planning;
 pub mod robot;
 pub mod sim;
+pub mod study;
 pub mod wbc;

@@ -49,6 +49,20 @@ enum GaitArg {
     Bound,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum PlaneArg {
+    VxVy,
+    VxWz,
+    Both,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PushOcp {
+    Footstep,
+    DtOptim,
+    All,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Walk in the built-in simulator (closed loop: gait, footsteps, MPC, WBC); prints a summary,
@@ -100,6 +114,54 @@ enum Command {
         /// Print a JSON object instead of text.
         #[arg(long)]
         json: bool,
+    },
+    /// Figs. 3–4: the viable operating region over a grid of velocity commands (parallel runs);
+    /// writes region_<plane>.csv and region_<plane>.png to --out.
+    Region {
+        /// Which plane of commands.
+        #[arg(long, value_enum, default_value = "both")]
+        plane: PlaneArg,
+        /// Which OCP.
+        #[arg(long, value_enum, default_value = "all")]
+        ocp: OcpArg,
+        /// Points per axis (the original: 29).
+        #[arg(long, default_value_t = 29, value_parser = clap::value_parser!(u64).range(2..=201))]
+        grid: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/region")]
+        out: std::path::PathBuf,
+        /// Print `[{"ocp", "plane", "grid", "viable", "total"}]` instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Figs. 5–6: a lateral push while trotting in place; plots of base angles, velocities and the
+    /// stance diagram, and the largest push each controller survives (bisection).
+    Perturb {
+        /// Which controller.
+        #[arg(long, value_enum, default_value = "all")]
+        ocp: PushOcp,
+        /// Lateral force on the base, base frame (N).
+        #[arg(long, default_value_t = -165.0, allow_negative_numbers = true)]
+        force: f64,
+        /// Push duration (s).
+        #[arg(long, default_value_t = 0.011, allow_negative_numbers = true)]
+        duration: f64,
+        /// Output folder.
+        #[arg(long, default_value = "out/perturb")]
+        out: std::path::PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The whole study (Table I, QP comparison, both regions for the four OCPs, the push) with
+    /// DIR/report.md.
+    Study {
+        /// Output folder of the report and its figures.
+        #[arg(long, default_value = "out/study")]
+        out: std::path::PathBuf,
+        /// Coarse version (3×3 grids, few trials): a smoke test.
+        #[arg(long)]
+        quick: bool,
     },
 }
 
@@ -177,6 +239,65 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     c.vx, c.nodes, c.rmse_n, c.max_abs_n, c.ddp_iters
                 );
             }
+        }
+        Command::Region { plane, ocp, grid, out, json } => {
+            use quadruped::cli::region::{region, RegionOptions};
+            use quadruped::study::{Plane, RegionSettings};
+            let planes = match plane {
+                PlaneArg::VxVy => vec![Plane::VxVy],
+                PlaneArg::VxWz => vec![Plane::VxWz],
+                PlaneArg::Both => Plane::ALL.to_vec(),
+            };
+            let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
+            let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
+            let r = region(&opts, !json)?;
+            if json {
+                println!("{}", serde_json::to_string(&r.counts)?);
+            } else {
+                for c in &r.counts {
+                    println!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
+                }
+                for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
+                    println!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
+                }
+                println!("cells: {}/region_<plane>.csv, plots: {}/region_<plane>.png", out.display(), out.display());
+            }
+        }
+        Command::Perturb { ocp, force, duration, out, json } => {
+            use quadruped::cli::perturb::perturb_all;
+            use quadruped::study::PerturbSettings;
+            let ocps = match ocp {
+                PushOcp::Footstep => vec![OcpKind::Footstep],
+                PushOcp::DtOptim => vec![OcpKind::DtOptim],
+                PushOcp::All => vec![OcpKind::Footstep, OcpKind::DtOptim],
+            };
+            let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
+            let runs = perturb_all(&ocps, &settings, &out)?;
+            if json {
+                println!("{}", serde_json::to_string(&runs)?);
+            } else {
+                for r in &runs {
+                    println!(
+                        "{:<10} push {force:.0} N × {:.0} ms: {}; peak |vy| {:.3} m/s; longest stance after the push {:.3} s (nominal {:.3}); largest push survived {:.0} ± {:.0} N (Δv {:.2} m/s)",
+                        r.ocp,
+                        duration * 1e3,
+                        if r.fell { "FELL" } else { "recovered" },
+                        r.peak_lateral_velocity,
+                        r.longest_stance_after_push,
+                        r.nominal_stance,
+                        r.max_survived,
+                        r.resolution,
+                        r.max_survived_dv
+                    );
+                }
+                let d = out.display();
+                println!("plots: {d}/perturb_angles.png, {d}/perturb_velocity.png, {d}/perturb_stance.png");
+            }
+        }
+        Command::Study { out, quick } => {
+            use quadruped::cli::study::{study, StudyOptions};
+            study(&StudyOptions { out: out.clone(), quick }, true)?;
+            println!("report: {}/report.md", out.display());
         }
     }
     Ok(())

@@ -1,5 +1,9 @@
 //! The `quadruped` command line: one file per subcommand.
 
 pub mod bench;
+pub mod perturb;
 pub mod plots;
+pub mod region;
+pub mod study;
+pub mod study_plots;
 pub mod walk;

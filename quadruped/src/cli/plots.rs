@@ -26,20 +26,21 @@ pub struct WalkTrace {
 }
 
 const FEET: [&str; 4] = ["FL", "FR", "HL", "HR"];
-const COLORS: [RGBColor; 4] =
+pub(crate) const COLORS: [RGBColor; 4] =
     [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44), RGBColor(214, 39, 40)];
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
     });
 }
 
-type Err = Box<dyn std::error::Error>;
+pub(crate) type Err = Box<dyn std::error::Error>;
 
-/// One chart of several named series against time, written atomically to `path`.
-fn chart(
+/// One chart of several named series `(name, values, colour, dashed)` against time, written
+/// atomically to `path`.
+pub(crate) fn chart(
     path: &Path,
     title: &str,
     ylabel: &str,

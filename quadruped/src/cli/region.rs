@@ -1,0 +1,64 @@
+//! `quadruped region`: the viable-region sweeps of Figs. 3–4, OCP by OCP (both planes of one OCP
+//! timed together), with a progress bar; writes `region_<plane>.csv` and `region_<plane>.png`.
+
+use super::study_plots::region_plot;
+use super::walk::write_atomic;
+use crate::mpc::OcpKind;
+use crate::study::{count, run_region, to_csv, Plane, RegionCell, RegionCount, RegionSettings};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// What `region` sweeps.
+#[derive(Debug, Clone)]
+pub struct RegionOptions {
+    /// The planes.
+    pub planes: Vec<Plane>,
+    /// The OCPs.
+    pub ocps: Vec<OcpKind>,
+    /// Grid, ramp and tolerances.
+    pub settings: RegionSettings,
+    /// Output folder (created if missing).
+    pub out: PathBuf,
+}
+
+/// What `region` measured.
+#[derive(Debug, Clone)]
+pub struct RegionOutcome {
+    /// Every cell, by plane, OCP, `i`, `j`.
+    pub cells: Vec<RegionCell>,
+    /// Viable counts per plane and OCP.
+    pub counts: Vec<RegionCount>,
+    /// Wall time (s) of each OCP's sweep (all its planes), in the order of the options.
+    pub wall_s: Vec<f64>,
+}
+
+/// Runs the sweeps and writes the CSV and PNG of each plane into `opts.out`.
+pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box<dyn std::error::Error>> {
+    opts.settings.validate()?;
+    if opts.planes.is_empty() || opts.ocps.is_empty() {
+        return Err("region: nothing to sweep (no plane or no OCP)".into());
+    }
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    let g = opts.settings.grid;
+    let total = (g * g * opts.planes.len() * opts.ocps.len()) as u64;
+    let bar = if progress { indicatif::ProgressBar::new(total) } else { indicatif::ProgressBar::hidden() };
+    let mut cells = Vec::new();
+    let mut wall_s = Vec::new();
+    for &ocp in &opts.ocps {
+        let t0 = Instant::now();
+        for &plane in &opts.planes {
+            bar.set_message(format!("{} {}", ocp.name(), plane.name()));
+            cells.extend(run_region(&[ocp], plane, &opts.settings, &|| bar.inc(1))?);
+        }
+        wall_s.push(t0.elapsed().as_secs_f64());
+    }
+    bar.finish_and_clear();
+    let mut counts = Vec::new();
+    for &plane in &opts.planes {
+        let mine: Vec<RegionCell> = cells.iter().filter(|c| c.plane == plane.name()).cloned().collect();
+        counts.extend(count(&mine, &opts.ocps, plane, g));
+        write_atomic(&opts.out.join(format!("region_{}.csv", plane.name())), to_csv(&mine).as_bytes())?;
+        region_plot(&opts.out.join(format!("region_{}.png", plane.name())), plane, &opts.settings, &mine, &opts.ocps)?;
+    }
+    Ok(RegionOutcome { cells, counts, wall_s })
+}

@@ -1,0 +1,236 @@
+//! `report.md` of `quadruped study`: our measurements next to the paper's (Table I, §IX-A,
+//! Figs. 3–6) and the original code's result files (viable-region counts).
+
+use super::perturb::{PerturbRun, PerturbSettings};
+use super::region::{axis_extents, Plane, RegionCell, RegionCount, RegionSettings};
+use crate::baseline::QpComparison;
+use crate::cli::bench::BenchRow;
+use crate::mpc::OcpKind;
+use std::fmt::Write as _;
+
+/// Everything the study measured.
+#[derive(Debug, Clone)]
+pub struct StudyResults {
+    /// Whether this is the `--quick` smoke version (coarse grid, few trials).
+    pub quick: bool,
+    /// Table I rows.
+    pub bench: Vec<BenchRow>,
+    /// The QP comparison.
+    pub qp: QpComparison,
+    /// Region settings.
+    pub region: RegionSettings,
+    /// Every region cell of both planes.
+    pub cells: Vec<RegionCell>,
+    /// Viable counts per OCP and plane.
+    pub counts: Vec<RegionCount>,
+    /// The OCPs swept.
+    pub ocps: Vec<OcpKind>,
+    /// Region wall time (s) per OCP (both planes), in the order of `ocps`.
+    pub region_wall_s: Vec<f64>,
+    /// Perturbation settings.
+    pub perturb: PerturbSettings,
+    /// Perturbation results.
+    pub perturb_runs: Vec<PerturbRun>,
+    /// Threads used by the sweeps.
+    pub threads: usize,
+}
+
+/// Paper, Table I (ms per DDP iteration, 5000 trials).
+fn paper_table_one(ocp: &str) -> Option<f64> {
+    match ocp {
+        "linear" => Some(0.327),
+        "nonlinear" => Some(0.351),
+        "footstep" => Some(0.676),
+        "dt-optim" => Some(0.769),
+        _ => None,
+    }
+}
+
+/// Crocoddyl 3.2.1 on the same models, measured on this machine class (issue #4).
+fn crocoddyl_table_one(ocp: &str) -> Option<&'static str> {
+    match ocp {
+        "linear" => Some("0.067"),
+        "nonlinear" => Some("0.068"),
+        "footstep" => Some("0.112"),
+        "dt-optim" => Some("0.13–0.23"),
+        _ => None,
+    }
+}
+
+/// The original code's successes out of 841 (facts §7) for the variant closest to ours:
+/// (name of the result file, vx-vy, vx-wz).
+fn original_counts(ocp: &str) -> Option<(&'static str, usize, usize)> {
+    match ocp {
+        // our linear OCP has no shoulder penalty
+        "linear" => Some(("LinearModel3 (no shoulder)", 125, 195)),
+        "nonlinear" => Some(("nl_sh_0225_2 (shoulder)", 263, 361)),
+        "footstep" => Some(("fstep_sh_0225_2 (shoulder)", 458, 382)),
+        _ => None,
+    }
+}
+
+fn fmt_extent(e: Option<[(f64, f64); 2]>, k: usize) -> String {
+    match e {
+        Some(e) => format!("[{:.2}, {:.2}]", e[k].0, e[k].1),
+        None => "—".into(),
+    }
+}
+
+/// Renders the report (Markdown; images referenced relative to the report's folder).
+pub fn render_report(r: &StudyResults) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Results: the paper's study reproduced in the built-in simulator\n");
+    if r.quick {
+        let _ = writeln!(
+            s,
+            "> **Quick smoke version** (`--quick`: {}×{} grid, few trials): the numbers below only show that the \
+             pipeline runs; see `docs/results/report.md` for the full study.\n",
+            r.region.grid, r.region.grid
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Produced by `cargo run --release -p quadruped -- study{} --out <DIR>` ({} threads). Every number \
+         below is measured by that command; the paper's and the original code's numbers are quoted for \
+         comparison (Corbères et al., ICRA 2021, and the result files of the original code).\n",
+        if r.quick { " --quick" } else { "" },
+        r.threads
+    );
+
+    let _ = writeln!(s, "## Table I: one DDP iteration\n");
+    let _ =
+        writeln!(s, "16 force nodes of 0.02 s, trot, vx* = 0.3 m/s, warm-started as in an MPC cycle, one thread.\n");
+    let _ = writeln!(
+        s,
+        "| OCP | nodes | nx | solver | trials | mean (ms) | min (ms) | max (ms) | paper (ms) | Crocoddyl here (ms) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for b in &r.bench {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.4} | {} | {} |",
+            b.ocp,
+            b.nodes,
+            b.nx,
+            b.solver,
+            b.trials,
+            b.mean_ms,
+            b.min_ms,
+            b.max_ms,
+            paper_table_one(b.ocp).map(|v| format!("{v:.3}")).unwrap_or_default(),
+            crocoddyl_table_one(b.ocp).unwrap_or_default()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe paper's timings were taken on its authors' machine (and include Python bindings); the \
+         project's targets were 3× faster than Crocoddyl here (0.022 / 0.023 / 0.037 / 0.045 ms).\n"
+    );
+
+    let _ = writeln!(s, "## §IX-A: DDP (cone penalty) vs the convex-MPC QP (hard cone)\n");
+    let _ = writeln!(
+        s,
+        "vx* = {:.2} m/s, {} nodes: force RMSE **{:.3e} N** (largest difference {:.3e} N), {} DDP iterations. \
+         Paper: 0.3 N (with OSQP; here clarabel, solved to its default tolerances).\n",
+        r.qp.vx, r.qp.nodes, r.qp.rmse_n, r.qp.max_abs_n, r.qp.ddp_iters
+    );
+
+    let _ = writeln!(s, "## Figs. 3–4: viable operating regions\n");
+    let g = r.region.grid;
+    let _ = writeln!(
+        s,
+        "Trot (period 0.32 s), {g}×{g} commands per plane: vx, vy ∈ [−1, 1] m/s, ωz ∈ [−2.7, 2.7] rad/s. The \
+         command ramps from {:.2} s at {:.2} m/s² and {:.2} rad/s²; after the ramp and {:.1} s of settling, the \
+         mean velocity over {:.1} s must be within {:.2} m/s (horizontal) and {:.2} rad/s of the command, and \
+         the robot must not fall. **This is stricter than the original**, which counted a run as a success when \
+         the simulation reached its last tick (it never checked the velocity), and the ramp is faster than the \
+         original's 0.1 m/s² (which needs 10 s to reach |vx| = 1).\n",
+        r.region.ramp.start_time,
+        1.0 / (r.region.ramp.linear_ticks_per_unit * r.region.ramp.tick),
+        1.0 / (r.region.ramp.angular_ticks_per_unit * r.region.ramp.tick),
+        crate::closed_loop::SETTLING_TIME,
+        r.region.steady,
+        r.region.velocity_tolerance,
+        r.region.yaw_rate_tolerance
+    );
+    let _ = writeln!(
+        s,
+        "| OCP | vx-vy viable | vx-wz viable | vx axis | vy axis | ωz axis | original file | original vx-vy | original vx-wz | wall (s) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for (k, ocp) in r.ocps.iter().enumerate() {
+        let n = |p: Plane| {
+            r.counts.iter().find(|c| c.ocp == ocp.name() && c.plane == p.name()).map(|c| c.viable).unwrap_or(0)
+        };
+        let e1 = axis_extents(&r.cells, *ocp, Plane::VxVy, &r.region);
+        let e2 = axis_extents(&r.cells, *ocp, Plane::VxWz, &r.region);
+        let orig = original_counts(ocp.name());
+        let _ = writeln!(
+            s,
+            "| {} | {} / {} | {} / {} | {} | {} | {} | {} | {} | {} | {:.0} |",
+            ocp.name(),
+            n(Plane::VxVy),
+            g * g,
+            n(Plane::VxWz),
+            g * g,
+            fmt_extent(e1, 0),
+            fmt_extent(e1, 1),
+            fmt_extent(e2, 1),
+            orig.map(|o| o.0).unwrap_or("not in the result files"),
+            orig.map(|o| format!("{} / 841", o.1)).unwrap_or("—".into()),
+            orig.map(|o| format!("{} / 841", o.2)).unwrap_or("—".into()),
+            r.region_wall_s.get(k).copied().unwrap_or(f64::NAN)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe paper's ordering claims: non-linear ≥ linear, footstep best. The original counts come from a \
+         looser success test (no velocity check) and PyBullet; ours from the built-in simulator.\n"
+    );
+    let _ = writeln!(s, "![vx-vy plane](region_vx-vy.png)\n\n![vx-wz plane](region_vx-wz.png)\n");
+    let _ = writeln!(s, "Per-cell results: `region_vx-vy.csv`, `region_vx-wz.csv`.\n");
+
+    let p = &r.perturb;
+    let _ = writeln!(s, "## Figs. 5–6: lateral push while trotting in place\n");
+    let _ = writeln!(
+        s,
+        "Push {:.0} N for {:.0} ms on the base (base frame, Δv = {:.2} m/s) at t = {:.2} s; the MPC runs at \
+         50 Hz (the original's perturbation runs used 100 Hz). Largest push: bisection on the force magnitude \
+         ({} steps in [0, {:.0}] N) for the same duration.\n",
+        p.force,
+        p.duration * 1e3,
+        p.force.abs() * p.duration / crate::centroidal::CentroidalParams::default().mass,
+        p.start,
+        p.bisection_steps,
+        p.max_force
+    );
+    let _ = writeln!(
+        s,
+        "| OCP | fell | peak lateral velocity (m/s) | longest stance in the 1 s after the push (s) | nominal stance (s) | largest push survived (N) | its Δv (m/s) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    for run in &r.perturb_runs {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.0} ± {:.0} | {:.2} |",
+            run.ocp,
+            if run.fell { "yes" } else { "no" },
+            run.peak_lateral_velocity,
+            run.longest_stance_after_push,
+            run.nominal_stance,
+            run.max_survived,
+            run.resolution,
+            run.max_survived_dv
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nPaper: both controllers recover from the 0.7 m/s push, the Δt controller by lengthening the stance \
+         phase (Fig. 5); \"all controllers resist up to ΔV = 1 m/s\".\n"
+    );
+    let _ = writeln!(
+        s,
+        "![base angles](perturb_angles.png)\n\n![base velocity](perturb_velocity.png)\n\n![stance](perturb_stance.png)\n"
+    );
+    s
+}
