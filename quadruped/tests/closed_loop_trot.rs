@@ -1,7 +1,7 @@
-//! Smoke test of the full loop (gait → footsteps → MPC → WBC → simulator): each of the four OCPs
-//! trots from standing up to 0.3 m/s (the original's ramp from 0.96 s at 0.1 m/s²) and keeps
-//! going without falling. The full acceptance runs (10 s, velocity error < 0.05 m/s) belong to the
-//! `walk` command.
+//! Smoke tests of the full loop (gait → footsteps → MPC → WBC → simulator): each of the four OCPs
+//! trots from standing up to 0.3 m/s forward or sideways and 1 rad/s of yaw (the original's ramp)
+//! without falling, stands still, and recovers from the paper's push. The full 10 s acceptance runs
+//! (velocity error < 0.05 m/s) are the `walk` command's.
 
 use quadruped::closed_loop::{run, LoopConfig};
 use quadruped::mpc::OcpKind;
@@ -17,6 +17,21 @@ fn every_ocp_trots_at_0_3_m_s_without_falling() {
 }
 
 #[test]
+fn every_ocp_follows_lateral_and_yaw_commands() {
+    use quadruped::planning::{BaseVelocity, Gait};
+    for ocp in OcpKind::ALL {
+        for (cmd, what) in [(BaseVelocity::new(0.0, 0.3, 0.0), "vy 0.3"), (BaseVelocity::new(0.0, 0.0, 1.0), "wz 1")] {
+            let m = run(&LoopConfig::new(ocp, Gait::trot(0.32, 0.02).unwrap(), cmd, 6.0)).unwrap();
+            println!("{ocp:?} {what}: {m:?}");
+            assert!(!m.fell, "{ocp:?} {what}: fell at t = {} s", m.time);
+            assert!(m.steady_time > 1.0, "{ocp:?} {what}: window {} s", m.steady_time);
+            assert!((m.vy_mean - cmd.vy).abs() < 0.06, "{ocp:?} {what}: mean vy {}", m.vy_mean);
+            assert!((m.wz_mean - cmd.wz).abs() < 0.15, "{ocp:?} {what}: mean wz {}", m.wz_mean);
+        }
+    }
+}
+
+#[test]
 fn standing_in_the_closed_loop_drifts_less_than_a_centimetre_in_10_s() {
     for ocp in [OcpKind::Linear, OcpKind::Footstep] {
         let mut cfg = LoopConfig::trot(ocp, 0.0, 10.0).unwrap();
@@ -28,11 +43,11 @@ fn standing_in_the_closed_loop_drifts_less_than_a_centimetre_in_10_s() {
 }
 
 #[test]
-fn footstep_and_dt_ocps_recover_from_the_papers_lateral_push_while_trotting_in_place() {
+fn every_ocp_recovers_from_the_papers_lateral_push_while_trotting_in_place() {
     // −165 N for 11 ms on the base (Δv ≈ 0.73 m/s), Figs. 5–6 of the paper, at t = 2 s
     use nalgebra::Vector3;
     use quadruped::sim::{BaseWrench, WrenchFrame};
-    for ocp in [OcpKind::Footstep, OcpKind::DtOptim] {
+    for ocp in OcpKind::ALL {
         let mut cfg = LoopConfig::trot(ocp, 0.0, 5.0).unwrap();
         cfg.push = Some(BaseWrench {
             force: Vector3::new(0.0, -165.0, 0.0),
