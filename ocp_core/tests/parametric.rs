@@ -154,3 +154,67 @@ fn shared_cost_updates_in_place_and_stays_fd_correct() {
     assert!((d.cost - before - 0.5 * 3.0 * 0.25).abs() < 1e-15);
     check_action_model(&node, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
 }
+
+/// A parameter-free parametric model (np = 0) that sets the constant part of `∂f/∂x` once in
+/// `create_data` and writes only the varying entries in `calc_diff` — the case where the hold node
+/// exchanges its buffers with the model's instead of copying them.
+struct NoParamToy {
+    state: Arc<dyn StateManifold>,
+}
+
+impl ParametricActionModel for NoParamToy {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        &self.state
+    }
+    fn np(&self) -> usize {
+        0
+    }
+    fn nu(&self) -> usize {
+        1
+    }
+    fn name(&self) -> &str {
+        "parameter-free toy"
+    }
+    fn create_data(&self) -> ParametricData {
+        let mut d = ParametricData::new(2, 2, 0, 1);
+        // x⁺₀ = x₀ + 0.1 x₁ (constant row), x⁺₁ = x₁ + 0.1 (u − x₀²)
+        d.fx[(0, 0)] = 1.0;
+        d.fx[(0, 1)] = 0.1;
+        d.fx[(1, 1)] = 1.0;
+        d.fu[(1, 0)] = 0.1;
+        d
+    }
+    fn calc(&self, d: &mut ParametricData, x: &[f64], _p: &[f64], u: &[f64]) {
+        d.xnext[0] = x[0] + 0.1 * x[1];
+        d.xnext[1] = x[1] + 0.1 * (u[0] - x[0] * x[0]);
+        d.cost = 0.5 * (x[0] * x[0] + 3.0 * x[1] * x[1] + u[0] * u[0]) + x[0] * u[0];
+    }
+    fn calc_diff(&self, d: &mut ParametricData, x: &[f64], _p: &[f64], u: &[f64]) {
+        d.fx[(1, 0)] = -0.2 * x[0];
+        d.lx[0] = x[0] + u[0];
+        d.lx[1] = 3.0 * x[1];
+        d.lu[0] = u[0] + x[0];
+        d.lxx[(0, 0)] = 1.0;
+        d.lxx[(1, 1)] = 3.0;
+        d.lxu[(0, 0)] = 1.0;
+        d.luu[(0, 0)] = 1.0;
+    }
+}
+
+#[test]
+fn a_parameter_free_hold_node_keeps_the_models_constant_blocks_across_calls() {
+    let hold = HoldNode::new(Arc::new(NoParamToy { state: base() }));
+    assert_eq!((hold.state().nx(), hold.nu()), (2, 1));
+    let mut r = rng(23);
+    let mut d = hold.create_data();
+    for _ in 0..20 {
+        let (y, u) = (random_vec(&mut r, 2), random_vec(&mut r, 1));
+        check_action_model(&hold, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+        // the same data, reused: constant entries survive the exchanges
+        hold.calc(&mut d, &y, &u);
+        hold.calc_diff(&mut d, &y, &u);
+        assert_eq!((d.fx[(0, 0)], d.fx[(0, 1)], d.fx[(1, 1)], d.fu[(1, 0)]), (1.0, 0.1, 1.0, 0.1));
+        assert_eq!(d.fx[(1, 0)], -0.2 * y[0]);
+        assert_eq!(d.lu[0], u[0] + y[0]);
+    }
+}

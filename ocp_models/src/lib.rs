@@ -2,7 +2,9 @@
 //!
 //! Discrete [`ocp_core::ActionModel`]s ready to put in a [`ocp_core::ShootingProblem`], and the
 //! pieces to build more (all follow the model/data split: models describe, datas created by
-//! `create_data` hold every buffer, and `calc`/`calc_diff` never allocate).
+//! `create_data` hold every buffer, and `calc`/`calc_diff` never allocate). Book:
+//! `docs/architecture.md` (the traits these implement) and `docs/tutorial.md` (writing a model
+//! of your own, checking its derivatives, solving it).
 //!
 //! | concept | file | items |
 //! |---|---|---|

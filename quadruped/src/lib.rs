@@ -1,4 +1,7 @@
-//! Solo-12 client of the `ocp` framework.
+//! Solo-12 client of the `ocp` framework: the controllers of Corbères et al. (ICRA 2021) and the
+//! experiments of its results section. Book: `docs/overview.md`, one page per OCP
+//! (`docs/ocp-*.md`), `docs/mpc.md`, `docs/closed-loop.md`, `docs/simulator.md`,
+//! `docs/results.md`.
 //!
 //! - [`baseline`]: the convex-MPC QP of paper ref. \[13\] (clarabel, hard friction cone) against the linear DDP OCP.
 //! - [`centroidal`]: the centroidal OCP models of the four controllers (linear, non-linear, footstep, Δt).

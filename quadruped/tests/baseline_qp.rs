@@ -101,9 +101,9 @@ fn paper_scenario_rmse_is_within_the_target() {
     assert!(c.ddp_converged);
     assert!(c.ddp_iters <= 3, "the paper's 3 DDP iterations do not suffice: {}", c.ddp_iters);
     assert!(c.rmse_n <= 0.3, "RMSE {} N above the paper's 0.3 N", c.rmse_n);
-    // the paper's 3 iterations give the same forces
+    // the paper's 3 iterations give the same forces (the closed loop allows up to 10, for the cycles
+    // right after a contact switch)
     let mut s = MpcSettings::new(OcpKind::Linear);
-    assert_eq!(s.iterations, 3);
     s.iterations = 3;
     let c3 = compare_on(&Scenario::table_one(0.3).unwrap(), &s).unwrap();
     assert!((c3.rmse_n - c.rmse_n).abs() < 1e-9);

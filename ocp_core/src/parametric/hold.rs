@@ -14,6 +14,10 @@ use std::sync::Arc;
 /// Fy = [Fx Fp]   Fu = [Fu]   Ly = [Lx]   Lyy = [Lxx  Lxp]   Lyu = [Lxu]
 ///      [ 0  I]        [ 0]        [Lp]         [Lxpᵀ Lpp]         [Lpu]
 /// ```
+///
+/// With `np = 0` (a parametric model used without parameters) the derivative blocks are the
+/// model's own: its buffers and the node's are exchanged around `calc_diff` (O(1)) instead of
+/// copied.
 pub struct HoldNode {
     model: Arc<dyn ParametricActionModel>,
     state: Arc<dyn StateManifold>,
@@ -36,6 +40,20 @@ impl HoldNode {
 
     fn split<'a>(&self, y: &'a [f64]) -> (&'a [f64], &'a [f64]) {
         y.split_at(self.model.state().nx())
+    }
+
+    /// Whether the node has no parameters, so the inner buffers have the outer shapes.
+    fn direct(&self) -> bool {
+        self.model.np() == 0
+    }
+
+    /// Runs `f` on the inner data holding the outer derivative buffers (`np = 0`): the model
+    /// writes straight into the blocks the solver reads, and keeps whatever constant entries it set
+    /// there (the buffers were exchanged once in `create_data`).
+    fn with_outer_derivatives(data: &mut ActionData, f: impl FnOnce(&mut ParametricData)) {
+        exchange_derivatives(data);
+        f(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner);
+        exchange_derivatives(data);
     }
 
     fn write_value(&self, data: &mut ActionData, p: &[f64]) {
@@ -68,6 +86,19 @@ impl HoldNode {
     }
 }
 
+/// Swaps the derivative blocks of a parameter-free hold node's data with its inner data's.
+fn exchange_derivatives(data: &mut ActionData) {
+    let ActionData { fx, fu, lx, lu, lxx, lxu, luu, workspace: w, .. } = data;
+    let inner = &mut workspace::<HoldWorkspace>(w).inner;
+    std::mem::swap(fx, &mut inner.fx);
+    std::mem::swap(fu, &mut inner.fu);
+    std::mem::swap(lx, &mut inner.lx);
+    std::mem::swap(lu, &mut inner.lu);
+    std::mem::swap(lxx, &mut inner.lxx);
+    std::mem::swap(lxu, &mut inner.lxu);
+    std::mem::swap(luu, &mut inner.luu);
+}
+
 impl ActionModel for HoldNode {
     fn state(&self) -> &Arc<dyn StateManifold> {
         &self.state
@@ -86,6 +117,10 @@ impl ActionModel for HoldNode {
         // Constant blocks: ∂p⁺/∂p = I, ∂p⁺/∂x = 0, ∂p⁺/∂u = 0.
         let (ndx, np) = (self.model.state().ndx(), self.model.np());
         data.fx.view_mut((ndx, ndx), (np, np)).fill_with_identity();
+        if self.direct() {
+            // from now on the outer blocks are the buffers the model initialised
+            exchange_derivatives(&mut data);
+        }
         data
     }
     fn calc(&self, data: &mut ActionData, y: &[f64], u: &[f64]) {
@@ -95,18 +130,23 @@ impl ActionModel for HoldNode {
     }
     fn calc_diff(&self, data: &mut ActionData, y: &[f64], u: &[f64]) {
         let (x, p) = self.split(y);
+        if self.direct() {
+            return Self::with_outer_derivatives(data, |d| self.model.calc_diff(d, x, p, u));
+        }
         self.model.calc_diff(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p, u);
         self.write_derivatives(data, true);
     }
     fn calc_terminal(&self, data: &mut ActionData, y: &[f64]) {
         let (x, p) = self.split(y);
         self.model.calc_terminal(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p);
-        let cost = workspace::<HoldWorkspace>(&mut data.workspace).inner.cost;
-        data.cost = cost;
+        data.cost = workspace::<HoldWorkspace>(&mut data.workspace).inner.cost;
         data.xnext.as_mut_slice().copy_from_slice(y);
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, y: &[f64]) {
         let (x, p) = self.split(y);
+        if self.direct() {
+            return Self::with_outer_derivatives(data, |d| self.model.calc_diff_terminal(d, x, p));
+        }
         self.model.calc_diff_terminal(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p);
         self.write_derivatives(data, false);
     }
