@@ -98,6 +98,10 @@ pub struct InverseDynamicsQp {
     limits: [ForceLimits; MAX_CONTACTS],
     contact_set: [bool; MAX_CONTACTS],
     rows: Vec<f64>,
+    /// Column indices of each task row's non-zeros (posture and force rows have one; foot rows
+    /// the base and one leg), found at each solve.
+    nonzeros: Vec<usize>,
+    nnz: Vec<usize>,
     rhs: Vec<f64>,
     n_rows: usize,
     eq_rhs: Vec<f64>,
@@ -134,6 +138,8 @@ impl InverseDynamicsQp {
             limits: [ForceLimits::default(); MAX_CONTACTS],
             contact_set: [false; MAX_CONTACTS],
             rows: vec![0.0; MAX_TASK_ROWS * nx_max],
+            nonzeros: vec![0; MAX_TASK_ROWS * nx_max],
+            nnz: vec![0; MAX_TASK_ROWS],
             rhs: vec![0.0; MAX_TASK_ROWS],
             n_rows: 0,
             eq_rhs: vec![0.0; 6 + 3 * MAX_CONTACTS],
@@ -297,34 +303,50 @@ impl InverseDynamicsQp {
         self.ns.factor(&self.eq_rhs[..meq])?;
         let nz = self.ns.dim();
         let xp = self.ns.particular();
+        // W = R N and ρ = R x_p − r over each row's non-zeros (most task rows are sparse)
+        let basis = |c: usize, k: usize| self.ns.column(c)[k];
         for i in 0..self.n_rows {
             let row = &self.rows[i * nx_max..i * nx_max + nx];
-            self.rho[i] = row.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>() - self.rhs[i];
+            let idx = &mut self.nonzeros[i * nx_max..(i + 1) * nx_max];
+            let mut n = 0;
+            for (k, a) in row.iter().enumerate() {
+                if *a != 0.0 {
+                    idx[n] = k;
+                    n += 1;
+                }
+            }
+            self.nnz[i] = n;
+            let idx = &idx[..n];
+            self.rho[i] = idx.iter().map(|&k| row[k] * xp[k]).sum::<f64>() - self.rhs[i];
             for c in 0..nz {
-                let col = self.ns.column(c);
-                self.w[i * nz + c] = row.iter().zip(col).map(|(a, b)| a * b).sum();
+                self.w[i * nz + c] = idx.iter().map(|&k| row[k] * basis(c, k)).sum();
             }
         }
+        // H = WᵀW + εI (upper triangle by rank-one row updates, then mirrored), g = Wᵀρ + ε Nᵀx_p
         let eps = self.regularization;
-        for a in 0..nz {
-            for b in a..nz {
-                let mut s = 0.0;
-                for i in 0..self.n_rows {
-                    s += self.w[i * nz + a] * self.w[i * nz + b];
+        self.h[..nz * nz].fill(0.0);
+        self.g[..nz].fill(0.0);
+        for i in 0..self.n_rows {
+            let wi = &self.w[i * nz..(i + 1) * nz];
+            for a in 0..nz {
+                let wa = wi[a];
+                if wa == 0.0 {
+                    continue;
                 }
-                if a == b {
-                    s += eps;
+                let h_row = &mut self.h[a * nz..(a + 1) * nz];
+                for b in a..nz {
+                    h_row[b] += wa * wi[b];
                 }
-                self.h[a * nz + b] = s;
-                self.h[b * nz + a] = s;
+                self.g[a] += wa * self.rho[i];
             }
-            let mut s = 0.0;
-            for i in 0..self.n_rows {
-                s += self.w[i * nz + a] * self.rho[i];
+        }
+        for a in 0..nz {
+            self.h[a * nz + a] += eps;
+            for b in a + 1..nz {
+                self.h[b * nz + a] = self.h[a * nz + b];
             }
             let col = self.ns.column(a);
-            s += eps * col.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>();
-            self.g[a] = s;
+            self.g[a] += eps * col.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>();
         }
         // Inequalities on the forces: rows c_fᵀ f ≥ b, mapped to z.
         let mut m = 0;
