@@ -3,8 +3,8 @@
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
-    cholesky, cholesky4, dispatch, for_each_const, gemm, panel_factors, solve_panel, solve_right_llt,
-    symmetrize_from_lower, symmetrize_lower, transpose, Arith, Init,
+    cholesky, dispatch, for_each_const, gemm, ldl4, solve_panels, solve_right_llt, symmetrize_from_lower,
+    symmetrize_lower, transpose, Arith, Init,
 };
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
@@ -133,7 +133,7 @@ dispatch!(
     q_function_generic
 );
 
-/// Register-panel gains for `nu` padded to `C`: Cholesky of the padded `Quu + shift·I`, then
+/// Register-panel gains for `nu` padded to `C`: `LDLᵀ` of the padded `Quu + shift·I`, then
 /// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed.
 #[inline(always)]
 fn panel_gains<A: Arith, const C: usize>(
@@ -149,7 +149,7 @@ fn panel_gains<A: Arith, const C: usize>(
     let q = nw.q.as_slice();
     let l = &mut nw.llt.as_mut_slice()[..C * C];
     if nu == C {
-        // whole columns (the strict upper triangle is scratch for `cholesky4` and unread by the
+        // whole columns (the strict upper triangle is scratch for `ldl4` and unread by the
         // panel solve): constant-length copies
         for j in 0..C {
             let src = &q[(ndx + j) * nz + ndx..(ndx + j) * nz + ndx + C];
@@ -171,18 +171,18 @@ fn panel_gains<A: Arith, const C: usize>(
             col[j] = 1.0;
         }
     }
-    if !cholesky4::<A>(l, C) {
+    if !ldl4::<A>(l, C) {
         return false;
     }
-    let (mut inv, mut fwd, mut bwd) = ([0.0; C], [[0.0; C]; C], [[0.0; C]; C]);
-    panel_factors::<A, C>(l, &mut inv, &mut fwd, &mut bwd);
+    let l = &nw.llt.as_slice()[..C * C];
     let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
     assert!(q.len() >= nz * nz && kfb.len() >= nu * ndx);
     let m = ndx + 1;
     for r in (0..m).step_by(4) {
         // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
         // (constant trip counts and indices throughout: `y` must stay in registers)
-        let mut y = [A::splat(0.0); C];
+        let mut y = [[A::splat(0.0); C]];
+        let y = &mut y[0];
         if r + 4 <= ndx {
             for i in 0..C {
                 if i < nu {
@@ -214,7 +214,7 @@ fn panel_gains<A: Arith, const C: usize>(
                 }
             }
         }
-        solve_panel::<A, C>(&mut y, &inv, &fwd, &bwd);
+        solve_panels::<A, C, 1>(std::array::from_mut(y), l);
         if r + 4 <= ndx && nu == C {
             // a full panel of K: four columns r..r+4 of the nu × ndx `kfb`, rows in 4-blocks
             let kp = kfb.as_mut_ptr();

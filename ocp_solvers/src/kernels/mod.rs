@@ -35,6 +35,13 @@ pub(crate) trait Arith {
     fn mul(a: Self::R, b: Self::R) -> Self::R;
     /// Transpose of the 4×4 block whose columns are `r[0..4]`.
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4];
+    /// Lane `i < 4` (a constant after inlining).
+    fn lane(r: Self::R, i: usize) -> f64;
+    /// Lane `i < 4` broadcast to all lanes (`i` a constant after inlining).
+    fn splat_lane(r: Self::R, i: usize) -> Self::R;
+    /// Lane `t` from `b` where bit `t` of `mask` is set, from `a` otherwise (`mask < 16` a
+    /// constant after inlining).
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R;
 }
 
 /// AVX2 + FMA (only inside `#[target_feature(enable = "avx2,fma")]` code).
@@ -109,6 +116,47 @@ impl Arith for Fused {
             ]
         }
     }
+    #[inline(always)]
+    fn lane(r: Self::R, i: usize) -> f64 {
+        use std::arch::x86_64::_mm_unpackhi_pd;
+        use std::arch::x86_64::{_mm256_castpd256_pd128, _mm256_cvtsd_f64, _mm256_extractf128_pd, _mm_cvtsd_f64};
+        // SAFETY: AVX is enabled in every caller (register-only shuffles).
+        unsafe {
+            match i {
+                0 => _mm256_cvtsd_f64(r),
+                1 => {
+                    let lo = _mm256_castpd256_pd128(r);
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo))
+                }
+                2 => _mm_cvtsd_f64(_mm256_extractf128_pd::<1>(r)),
+                _ => {
+                    let hi = _mm256_extractf128_pd::<1>(r);
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi))
+                }
+            }
+        }
+    }
+    #[inline(always)]
+    fn splat_lane(r: Self::R, i: usize) -> Self::R {
+        use std::arch::x86_64::_mm256_permute4x64_pd;
+        // SAFETY: AVX2 is enabled in every caller (register-only shuffles).
+        unsafe {
+            match i {
+                0 => _mm256_permute4x64_pd::<0x00>(r),
+                1 => _mm256_permute4x64_pd::<0x55>(r),
+                2 => _mm256_permute4x64_pd::<0xAA>(r),
+                _ => _mm256_permute4x64_pd::<0xFF>(r),
+            }
+        }
+    }
+    #[inline(always)]
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R {
+        use std::arch::x86_64::{_mm256_blendv_pd, _mm256_castsi256_pd, _mm256_setr_epi64x};
+        let m = |t: usize| if mask >> t & 1 == 1 { -1i64 } else { 0 };
+        // SAFETY: AVX is enabled in every caller (register-only blend; the constant mask folds
+        // into an immediate blend).
+        unsafe { _mm256_blendv_pd(a, b, _mm256_castsi256_pd(_mm256_setr_epi64x(m(0), m(1), m(2), m(3)))) }
+    }
 }
 
 impl Arith for Plain {
@@ -155,9 +203,24 @@ impl Arith for Plain {
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
         std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
     }
+    #[inline(always)]
+    fn lane(r: Self::R, i: usize) -> f64 {
+        r[i]
+    }
+    #[inline(always)]
+    fn splat_lane(r: Self::R, i: usize) -> Self::R {
+        [r[i]; 4]
+    }
+    #[inline(always)]
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R {
+        std::array::from_fn(|t| if mask >> t & 1 == 1 { b[t] } else { a[t] })
+    }
 }
 
 pub(crate) use ocp_core::simd::fma_available;
+
+mod ldl;
+pub(crate) use ldl::{ldl4, solve_panels};
 
 /// Copies the strict lower triangle of a square matrix into its upper triangle.
 #[inline]
@@ -461,71 +524,6 @@ pub(crate) fn symmetrize_lower<A: Arith>(m: &mut [f64], n: usize) {
     }
 }
 
-/// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix with `n` a multiple
-/// of 4 (left-looking over 4-column blocks, 4×4 register tiles; the upper triangle is scratch).
-/// Returns false on a non-positive, subnormal or non-finite pivot.
-#[inline(always)]
-pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
-    debug_assert_eq!(n & 3, 0);
-    let l = &mut l[..n * n];
-    // pivot checks, evaluated once at the end (a bad pivot only makes later entries NaN):
-    // `p ≥ MIN_POSITIVE` fails for p ≤ 0, subnormal p and NaN, `0·p` is NaN for p = ±∞
-    let (mut positive, mut inf) = (true, 0.0f64);
-    for j0 in (0..n).step_by(4) {
-        let mut d = [[0.0f64; 4]; 4];
-        let mut inv = [0.0f64; 4];
-        for i0 in (j0..n).step_by(4) {
-            // T = A[I, J] − Σ_{c < j0} L[I, c]·L[J, c]ᵀ
-            let mut t = load4::<A>(l, j0 * n + i0, n);
-            for cc in 0..j0 {
-                let col = &l[cc * n..cc * n + n];
-                let lc = A::load(&col[i0..]);
-                let lj = &col[j0..j0 + 4];
-                for q in 0..4 {
-                    t[q] = A::fnmadd(A::splat(lj[q]), lc, t[q]);
-                }
-            }
-            if i0 == j0 {
-                for q in 0..4 {
-                    A::store(&mut d[q], t[q]);
-                }
-                for q in 0..4 {
-                    let p = d[q][q];
-                    // normal pivots only: 1/p overflows for subnormal p
-                    positive &= p >= f64::MIN_POSITIVE;
-                    inf += 0.0 * p;
-                    // 1/√p = √p·(1/p): the square root and the division run in parallel
-                    // (the pivots are the serial chain of the factorisation)
-                    let s = p.sqrt();
-                    d[q][q] = s;
-                    inv[q] = s * (1.0 / p);
-                    for r in q + 1..4 {
-                        d[q][r] *= inv[q];
-                    }
-                    for q2 in q + 1..4 {
-                        for r in q2..4 {
-                            d[q2][r] -= d[q][r] * d[q][q2];
-                        }
-                    }
-                }
-                for q in 0..4 {
-                    A::store(&mut l[(j0 + q) * n + i0..], A::load(&d[q]));
-                }
-            } else {
-                // T := T·L_JJ⁻ᵀ
-                for q in 0..4 {
-                    for q2 in 0..q {
-                        t[q] = A::fnmadd(A::splat(d[q2][q]), t[q2], t[q]);
-                    }
-                    t[q] = A::mul(t[q], A::splat(inv[q]));
-                    A::store(&mut l[(j0 + q) * n + i0..], t[q]);
-                }
-            }
-        }
-    }
-    positive && inf == 0.0
-}
-
 /// Runs `$body` with the constant `$i` bound to each of the listed indices, in order: nested
 /// loops whose trip counts depend on an outer index are not fully unrolled by LLVM, so arrays of
 /// registers indexed by both would live on the stack; with `$i` constant they stay in registers.
@@ -539,66 +537,6 @@ macro_rules! for_each_const {
 }
 
 pub(crate) use for_each_const;
-
-/// Coefficients of [`solve_panel`] from the `C × C` Cholesky factor `l` (column-major, strict
-/// upper triangle unread): `inv[i] = 1/L[i, i]`, `fwd[j][i] = L[i, j]/L[j, j]` (columns scaled)
-/// and `bwd[j][i] = L[i, j]/L[i, i]` (rows scaled); the upper parts of `fwd` and `bwd` are junk.
-/// Scaling once here takes the multiplications off the serial chains of the panel solves.
-#[inline(always)]
-pub(crate) fn panel_factors<A: Arith, const C: usize>(
-    l: &[f64],
-    inv: &mut [f64; C],
-    fwd: &mut [[f64; C]; C],
-    bwd: &mut [[f64; C]; C],
-) {
-    const { assert!(C.is_multiple_of(4) && C <= 24) };
-    let l = &l[..C * C];
-    for (i, v) in inv.iter_mut().enumerate() {
-        *v = 1.0 / l[i * C + i];
-    }
-    for j in 0..C {
-        let s = A::splat(inv[j]);
-        for g in (0..C).step_by(4) {
-            let x = A::load(&l[j * C + g..]);
-            A::store(&mut fwd[j][g..], A::mul(x, s));
-            A::store(&mut bwd[j][g..], A::mul(x, A::load(&inv[g..])));
-        }
-    }
-}
-
-/// Solves `R·(L·Lᵀ) = B` for one 4-row panel held in registers: `y[i]` holds rows of column `i`
-/// of `B` on entry and of `R` on exit; `inv`, `fwd` and `bwd` are the [`panel_factors`] of the
-/// `C × C` Cholesky factor `L`. `C ≤ 24`.
-#[inline(always)]
-#[allow(clippy::reversed_empty_ranges)] // `0..J` with the constant `J = 0`
-pub(crate) fn solve_panel<A: Arith, const C: usize>(
-    y: &mut [A::R; C],
-    inv: &[f64; C],
-    fwd: &[[f64; C]; C],
-    bwd: &[[f64; C]; C],
-) {
-    const { assert!(C <= 24) };
-    // Y·Lᵀ = B, right-looking on the unscaled u_i = Y[:, i]·L[i, i]: once u_i is final, remove
-    // L[k, i]·Y[:, i] = fwd[i][k]·u_i from the later columns, then scale
-    for_each_const!(I in [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23] {
-        if I < C {
-            for k in I + 1..C {
-                y[k] = A::fnmadd(A::splat(fwd[I][k]), y[I], y[k]);
-            }
-            y[I] = A::mul(y[I], A::splat(inv[I]));
-        }
-    });
-    // R·L = Y from the last column, on the unscaled v_j = R[:, j]·L[j, j]:
-    // R[:, j]·L[j, k] = bwd[k][j]·v_j
-    for_each_const!(J in [23 22 21 20 19 18 17 16 15 14 13 12 11 10 9 8 7 6 5 4 3 2 1 0] {
-        if J < C {
-            for k in 0..J {
-                y[k] = A::fnmadd(A::splat(bwd[k][J]), y[J], y[k]);
-            }
-            y[J] = A::mul(y[J], A::splat(inv[J]));
-        }
-    });
-}
 
 /// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix (right-looking,
 /// column axpys). Returns false on a non-positive or non-finite pivot.
@@ -749,46 +687,6 @@ mod tests {
             symmetrize_lower::<A>(m.as_mut_slice(), n);
             assert_eq!(m, m.transpose());
             assert_eq!(m.lower_triangle(), lower.lower_triangle());
-        }
-        // padded Cholesky and the register panel solve
-        let g = DMatrix::from_fn(12, 12, |i, j| ((i * 12 + j) as f64 * 0.37).sin());
-        let mut spd = &g * g.transpose() + DMatrix::identity(12, 12);
-        for i in 9..12 {
-            for j in 0..12 {
-                spd[(i, j)] = if i == j { 1.0 } else { 0.0 };
-                spd[(j, i)] = spd[(i, j)];
-            }
-        }
-        let mut l = spd.clone();
-        assert!(cholesky4::<A>(l.as_mut_slice(), 12));
-        let l = l.lower_triangle();
-        assert!((&l * l.transpose() - &spd).amax() < 1e-12);
-        // junk in the strict upper triangle must stay unread
-        let mut lj = l.clone();
-        for j in 1..12 {
-            for i in 0..j {
-                lj[(i, j)] = f64::NAN;
-            }
-        }
-        let (mut inv, mut fwd, mut bwd) = ([0.0; 12], [[0.0; 12]; 12], [[0.0; 12]; 12]);
-        panel_factors::<A, 12>(lj.as_slice(), &mut inv, &mut fwd, &mut bwd);
-        let bm = DMatrix::from_fn(4, 12, |i, j| if j < 9 { (i + j) as f64 } else { 0.0 });
-        let mut y = [A::splat(0.0); 12];
-        for (j, yj) in y.iter_mut().enumerate() {
-            *yj = A::load(&bm.as_slice()[j * 4..]);
-        }
-        solve_panel::<A, 12>(&mut y, &inv, &fwd, &bwd);
-        let mut r = DMatrix::zeros(4, 12);
-        for (j, yj) in y.iter().enumerate() {
-            A::store(&mut r.as_mut_slice()[j * 4..], *yj);
-        }
-        assert!((r * &spd - bm).amax() < 1e-11);
-        let mut not_pd = -DMatrix::<f64>::identity(4, 4);
-        assert!(!cholesky4::<A>(not_pd.as_mut_slice(), 4));
-        for bad in [f64::INFINITY, f64::NAN, 0.0, 1e-310] {
-            let mut m = DMatrix::<f64>::identity(8, 8);
-            m[(5, 5)] = bad;
-            assert!(!cholesky4::<A>(m.as_mut_slice(), 8), "{bad}");
         }
         let t = A::transpose4([
             A::load(&[0.0, 1.0, 2.0, 3.0]),
