@@ -63,6 +63,11 @@ trait Lanes {
     fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
     fn add(a: Self::R, b: Self::R) -> Self::R;
     fn to_array(a: Self::R) -> [f64; 4];
+    /// Stores `y[0..4]`.
+    ///
+    /// # Safety
+    /// `y[0..4]` must be writable.
+    unsafe fn store(y: *mut f64, r: Self::R);
 }
 
 /// AVX2 + FMA.
@@ -105,6 +110,11 @@ impl Lanes for Fused {
         unsafe { std::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), a) };
         out
     }
+    #[inline(always)]
+    unsafe fn store(y: *mut f64, r: Self::R) {
+        // SAFETY: 4 writable lanes (the caller's contract); AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(y, r) }
+    }
 }
 
 impl Lanes for Plain {
@@ -133,6 +143,11 @@ impl Lanes for Plain {
     #[inline(always)]
     fn to_array(a: Self::R) -> [f64; 4] {
         a
+    }
+    #[inline(always)]
+    unsafe fn store(y: *mut f64, r: Self::R) {
+        // SAFETY: 4 writable lanes (the caller's contract).
+        unsafe { y.cast::<[f64; 4]>().write_unaligned(r) }
     }
 }
 
@@ -198,11 +213,12 @@ unsafe fn mv_block<L: Lanes, const V: usize>(
             sweep::<L, V>(mp.add(c1 * ld + r), ld, x1, &mut e, &mut o);
         }
     }
+    assert!(y0.len() >= i + 4 * V && y.len() >= i + 4 * V);
     for v in 0..V {
-        let s = L::to_array(L::add(e[v], o[v]));
-        let (y0, y) = (&y0[i + 4 * v..i + 4 * v + 4], &mut y[i + 4 * v..i + 4 * v + 4]);
-        for t in 0..4 {
-            y[t] = y0[t] + s[t];
+        // SAFETY: rows i + 4v..i + 4v + 4 ≤ i + 4V of `y0` and `y` (checked above)
+        unsafe {
+            let s = L::add(L::load(y0.as_ptr().add(i + 4 * v)), L::add(e[v], o[v]));
+            L::store(y.as_mut_ptr().add(i + 4 * v), s);
         }
     }
 }
@@ -249,17 +265,18 @@ fn mat_vec<L: Lanes>(
     }
 }
 
-/// `a·b`, four interleaved chains.
+/// `a·b`, four interleaved chains (the lanes of one register).
 #[inline(always)]
 fn dot<L: Lanes>(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
+    // lane t accumulates the entries 4i + t (on a register)
+    let mut acc = L::splat(0.0);
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail = ca.remainder().iter().zip(cb.remainder()).fold(0.0, |s, (x, y)| L::madd(*x, *y, s));
     for (x, y) in ca.zip(cb) {
-        for t in 0..4 {
-            acc[t] = L::madd(x[t], y[t], acc[t]);
-        }
+        // SAFETY: chunks of exactly 4 entries
+        acc = unsafe { L::fmadd(L::load(x.as_ptr()), L::load(y.as_ptr()), acc) };
     }
+    let acc = L::to_array(acc);
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
