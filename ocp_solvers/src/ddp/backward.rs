@@ -3,7 +3,7 @@
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
-    cholesky, dispatch, for_each_const, gemm, ldl4, solve_panels, solve_right_llt, symmetrize_from_lower,
+    cholesky, dispatch, for_each_const, gemm, ldl4, solve_panels, solve_right_llt, solve_scalar, symmetrize_from_lower,
     symmetrize_lower, transpose, Arith, Init,
 };
 use crate::options::SolverOptions;
@@ -177,7 +177,18 @@ fn panel_gains<A: Arith, const C: usize>(
     let l = &nw.llt.as_slice()[..C * C];
     let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
     assert!(q.len() >= nz * nz && kfb.len() >= nu * ndx);
-    let m = ndx + 1;
+    // with ndx a multiple of 4, `k` would be a padded panel of its own (a quarter of its lanes
+    // used): solve it on scalars instead, first (a long serial chain of few instructions, which
+    // the panels of K overlap)
+    let m = if ndx.is_multiple_of(4) {
+        let mut y = [0.0; C];
+        y[..nu].copy_from_slice(&nw.qv.as_slice()[ndx..]);
+        solve_scalar::<A, C>(&mut y, l);
+        kff.copy_from_slice(&y[..nu]);
+        ndx
+    } else {
+        ndx + 1
+    };
     for r in (0..m).step_by(4) {
         // rows r..r+4 of B = [Qxu; Quᵀ] (zero beyond), column i
         // (constant trip counts and indices throughout: `y` must stay in registers)

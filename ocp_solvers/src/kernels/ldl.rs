@@ -117,6 +117,24 @@ pub(crate) fn solve_panels<A: Arith, const C: usize, const P: usize>(y: &mut [[A
     });
 }
 
+/// Solves `r·(L̃·D·L̃ᵀ) = b` for one row `y` (`b` on entry, `r` on exit) on scalars; `l` as in
+/// [`solve_panels`].
+#[inline(always)]
+pub(crate) fn solve_scalar<A: Arith, const C: usize>(y: &mut [f64; C], l: &[f64]) {
+    let l = &l[..C * C];
+    for i in 0..C {
+        for k in i + 1..C {
+            y[k] = A::madd(-l[i * C + k], y[i], y[k]);
+        }
+        y[i] *= l[i * C + i];
+    }
+    for j in (0..C).rev() {
+        for k in 0..j {
+            y[k] = A::madd(-l[k * C + j], y[j], y[k]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,7 +185,14 @@ mod tests {
                 A::store(&mut r.as_mut_slice()[j * 8 + 4 * p..], *yj);
             }
         }
-        assert!((r * &spd - bm).amax() < 1e-11);
+        assert!((r * &spd - &bm).amax() < 1e-11);
+        let mut row = [0.0; 12];
+        for (j, rj) in row.iter_mut().enumerate() {
+            *rj = bm[(5, j)];
+        }
+        solve_scalar::<A, 12>(&mut row, l.as_slice());
+        let row = DMatrix::from_row_slice(1, 12, &row);
+        assert!((row * &spd - bm.rows(5, 1)).amax() < 1e-11);
         let mut not_pd = -DMatrix::<f64>::identity(4, 4);
         assert!(!ldl4::<A>(not_pd.as_mut_slice(), 4));
         for bad in [f64::INFINITY, f64::NAN, 0.0, 1e-310] {

@@ -220,7 +220,7 @@ impl Arith for Plain {
 pub(crate) use ocp_core::simd::fma_available;
 
 mod ldl;
-pub(crate) use ldl::{ldl4, solve_panels};
+pub(crate) use ldl::{ldl4, solve_panels, solve_scalar};
 
 /// Copies the strict lower triangle of a square matrix into its upper triangle.
 #[inline]
