@@ -35,6 +35,20 @@ pub(crate) trait Arith {
     fn mul(a: Self::R, b: Self::R) -> Self::R;
     /// Transpose of the 4×4 block whose columns are `r[0..4]`.
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4];
+    /// A mask of the first `n ≤ 4` lanes.
+    type M: Copy;
+    /// The mask of the first `n ≤ 4` lanes.
+    fn mask(n: usize) -> Self::M;
+    /// Loads the lanes of `m` from `x` (zero elsewhere).
+    ///
+    /// # Safety
+    /// The masked lanes of `x[0..4]` must be readable (the others are not accessed).
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R;
+    /// Stores the lanes of `m` into `y`.
+    ///
+    /// # Safety
+    /// The masked lanes of `y[0..4]` must be writable (the others are not accessed).
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R);
     /// Lane `i < 4` (a constant after inlining).
     fn lane(r: Self::R, i: usize) -> f64;
     /// Lane `i < 4` broadcast to all lanes (`i` a constant after inlining).
@@ -52,6 +66,39 @@ pub(crate) struct Plain;
 #[cfg(target_arch = "x86_64")]
 impl Arith for Fused {
     type R = std::arch::x86_64::__m256d;
+    type M = usize;
+    #[inline(always)]
+    fn mask(n: usize) -> Self::M {
+        n.min(4)
+    }
+    #[inline(always)]
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R {
+        use std::arch::x86_64::{_mm256_insertf128_pd, _mm256_zextpd128_pd256, _mm_load_sd, _mm_loadu_pd};
+        // not `vmaskmovpd` (slow on AMD): the lanes from 64- and 128-bit loads (a predictable
+        // branch: the mask is the same for a whole tile)
+        // SAFETY: the first m lanes are readable (the caller's contract); AVX is enabled in
+        // every caller.
+        unsafe {
+            match m {
+                0 => _mm256_zextpd128_pd256(std::arch::x86_64::_mm_setzero_pd()),
+                1 => _mm256_zextpd128_pd256(_mm_load_sd(x)),
+                2 => _mm256_zextpd128_pd256(_mm_loadu_pd(x)),
+                3 => _mm256_insertf128_pd::<1>(_mm256_zextpd128_pd256(_mm_loadu_pd(x)), _mm_load_sd(x.add(2))),
+                _ => std::arch::x86_64::_mm256_loadu_pd(x),
+            }
+        }
+    }
+    #[inline(always)]
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R) {
+        // not `vmaskmovpd` (microcoded stores on AMD): the lanes through the stack
+        let mut lanes = [0.0; 4];
+        // SAFETY: 4 writable lanes; AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(lanes.as_mut_ptr(), r) };
+        for (t, lt) in lanes.iter().enumerate().take(m) {
+            // SAFETY: lane t < m is writable (the caller's contract).
+            unsafe { *y.add(t) = *lt };
+        }
+    }
     #[inline(always)]
     fn madd(a: f64, b: f64, c: f64) -> f64 {
         a.mul_add(b, c)
@@ -161,6 +208,27 @@ impl Arith for Fused {
 
 impl Arith for Plain {
     type R = [f64; 4];
+    type M = usize;
+    #[inline(always)]
+    fn mask(n: usize) -> Self::M {
+        n.min(4)
+    }
+    #[inline(always)]
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R {
+        let mut r = [0.0; 4];
+        for (t, rt) in r.iter_mut().enumerate().take(m) {
+            // SAFETY: lane t < m is readable (the caller's contract).
+            *rt = unsafe { *x.add(t) };
+        }
+        r
+    }
+    #[inline(always)]
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R) {
+        for (t, rt) in r.iter().enumerate().take(m) {
+            // SAFETY: lane t < m is writable (the caller's contract).
+            unsafe { *y.add(t) = *rt };
+        }
+    }
     #[inline(always)]
     fn madd(a: f64, b: f64, c: f64) -> f64 {
         a * b + c
@@ -219,6 +287,12 @@ impl Arith for Plain {
 
 pub(crate) use ocp_core::simd::fma_available;
 
+mod gemm;
+use gemm::extent;
+#[cfg(test)]
+pub(crate) use gemm::gemm_nn;
+pub(crate) use gemm::{gemm, Init};
+
 mod ldl;
 pub(crate) use ldl::{ldl4, solve_panels, solve_scalar};
 
@@ -248,214 +322,6 @@ pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
         y[i] = A::madd(a, x[i], y[i]);
         i += 1;
     }
-}
-
-/// Where `gemm` starts the destination from.
-#[derive(Clone, Copy)]
-pub(crate) enum Init<'a> {
-    /// `C += α·A·B`.
-    Acc,
-    /// `C = α·A·B`.
-    Zero,
-    /// `C = C₀ + α·A·B`, `C₀` column-major with the given leading dimension.
-    From(&'a [f64], usize),
-}
-
-/// [`Init`] at one tile: the pointer is at the tile's entry `(i, j)` of `C₀`.
-#[derive(Clone, Copy)]
-enum InitAt {
-    Acc,
-    Zero,
-    From(*const f64, usize),
-}
-
-/// A `4V × NC` register tile: `C[0..4V, 0..NC] = init + α·A[0..4V, 0..k]·B[0..k, 0..NC]` with the
-/// pointers at the tile's entries `(i, 0)` of `A`, `(0, j)` of `B` and `(i, j)` of `C`:
-/// `4V·NC` independent accumulators, one load per 4 rows and one broadcast per column at each `p`.
-///
-/// # Safety
-/// Every entry addressed (`a[p·lda + r]`, `b[q·ldb + p]`, `c[q·ldc + r]` and `C₀` likewise, for
-/// `r < 4V`, `q < NC`, `p < k`) must be in bounds of its allocation (checked once by [`gemm`]).
-#[inline(always)]
-unsafe fn gemm_tile<A: Arith, const V: usize, const NC: usize>(
-    c: *mut f64,
-    ldc: usize,
-    init: InitAt,
-    a: *const f64,
-    lda: usize,
-    b: *const f64,
-    ldb: usize,
-    k: usize,
-    alpha: f64,
-) {
-    let mut acc = [[A::splat(0.0); V]; NC];
-    let mut ap = a;
-    for p in 0..k {
-        let mut av = [A::splat(0.0); V];
-        for v in 0..V {
-            av[v] = A::loadp(ap.add(4 * v));
-        }
-        for q in 0..NC {
-            let s = A::splat(*b.add(q * ldb + p));
-            for v in 0..V {
-                acc[q][v] = A::fmadd(s, av[v], acc[q][v]);
-            }
-        }
-        ap = ap.wrapping_add(lda);
-    }
-    let al = A::splat(alpha);
-    for q in 0..NC {
-        let out = c.add(q * ldc);
-        for v in 0..V {
-            let base = match init {
-                InitAt::Acc => A::loadp(out.add(4 * v)),
-                InitAt::Zero => A::splat(0.0),
-                InitAt::From(c0, ld0) => A::loadp(c0.add(q * ld0 + 4 * v)),
-            };
-            A::storep(out.add(4 * v), A::fmadd(al, acc[q][v], base));
-        }
-    }
-}
-
-/// Columns `j..j + NC` over rows `r0..m`: 12-, 8- and 4-row tiles, then scalar rows.
-///
-/// # Safety
-/// As [`gemm_tile`] for rows `r0..m` of columns `j..j + NC` (checked once by [`gemm`]).
-#[inline(always)]
-unsafe fn gemm_cols<A: Arith, const NC: usize>(
-    c: *mut f64,
-    ldc: usize,
-    init: InitAt,
-    a: *const f64,
-    lda: usize,
-    b: *const f64,
-    ldb: usize,
-    m: usize,
-    k: usize,
-    j: usize,
-    r0: usize,
-    alpha: f64,
-) {
-    let bj = b.add(j * ldb);
-    let at = |i: usize| match init {
-        InitAt::From(c0, ld0) => InitAt::From(c0.wrapping_add(j * ld0 + i), ld0),
-        other => other,
-    };
-    let mut i = r0;
-    while NC <= 3 && i + 12 <= m {
-        gemm_tile::<A, 3, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 12;
-    }
-    if i + 8 <= m {
-        gemm_tile::<A, 2, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 8;
-    }
-    if i + 4 <= m {
-        gemm_tile::<A, 1, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 4;
-    }
-    while i < m {
-        for q in 0..NC {
-            let mut acc = 0.0;
-            for p in 0..k {
-                acc = A::madd(*bj.add(q * ldb + p), *a.add(p * lda + i), acc);
-            }
-            let o = c.add((j + q) * ldc + i);
-            let base = match at(i) {
-                InitAt::Acc => *o,
-                InitAt::Zero => 0.0,
-                InitAt::From(c0, ld0) => *c0.add(q * ld0),
-            };
-            *o = A::madd(alpha, acc, base);
-        }
-        i += 1;
-    }
-}
-
-/// Smallest slice length holding column-major `rows × cols` entries with leading dimension `ld`.
-#[inline(always)]
-fn extent(rows: usize, cols: usize, ld: usize) -> usize {
-    if rows == 0 || cols == 0 {
-        0
-    } else {
-        (cols - 1) * ld + rows
-    }
-}
-
-/// `C = init + α·A·B` for an `m × k` matrix `A`, `k × n` `B` and `m × n` `C`, all column-major
-/// with leading dimensions `lda`, `ldb`, `ldc` (the slices start at entry `(0, 0)`); with
-/// `lower`, a column group starting at column `j` only computes rows `4⌊j/4⌋..m` (the lower
-/// triangle and a few entries above it, so blocks start on 4-row boundaries). The groups depend
-/// on `m` only, so two `lower` products with the same `m` compute the same entries.
-///
-/// Panics when a slice is too short for its matrix (one check here; the tiles then address
-/// entries without further checks).
-#[inline(always)]
-pub(crate) fn gemm<A: Arith>(
-    c: &mut [f64],
-    ldc: usize,
-    init: Init,
-    a: &[f64],
-    lda: usize,
-    b: &[f64],
-    ldb: usize,
-    m: usize,
-    k: usize,
-    n: usize,
-    alpha: f64,
-    lower: bool,
-) {
-    assert!(c.len() >= extent(m, n, ldc));
-    if m == 0 || n == 0 {
-        return;
-    }
-    assert!(a.len() >= extent(m, k, lda) && b.len() >= extent(k, n, ldb));
-    let init = match init {
-        Init::Acc => InitAt::Acc,
-        Init::Zero => InitAt::Zero,
-        Init::From(c0, ld0) => {
-            assert!(c0.len() >= extent(m, n, ld0));
-            InitAt::From(c0.as_ptr(), ld0)
-        }
-    };
-    let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
-    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are more
-    // than 12 rows; 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers;
-    // measured slightly faster at exactly 12 rows) and for `lower` products (4-column groups
-    // start on the diagonal: 24 instead of 27 register columns of a 12 × 12 triangle)
-    let nc = if m > 12 && !lower { 3 } else { 4 };
-    let mut j = 0;
-    while j < n {
-        let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        // SAFETY: the tiles address rows r0..m < m of columns j..j + nc ≤ n of C (and C₀), rows
-        // r0..m of columns 0..k of A and rows 0..k of columns j..j + nc of B, all within the
-        // extents checked above.
-        unsafe {
-            match (n - j).min(nc) {
-                1 => gemm_cols::<A, 1>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                2 => gemm_cols::<A, 2>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                3 => gemm_cols::<A, 3>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                _ => gemm_cols::<A, 4>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-            }
-        }
-        j += nc;
-    }
-}
-
-/// `C += α·A·B` for contiguous column-major `A` (`m × k`), `B` (`k × n`), `C` (`m × n`).
-#[inline(always)]
-#[cfg(test)]
-pub(crate) fn gemm_nn<A: Arith>(
-    c: &mut [f64],
-    a: &[f64],
-    b: &[f64],
-    m: usize,
-    k: usize,
-    n: usize,
-    alpha: f64,
-    lower: bool,
-) {
-    gemm::<A>(c, m, Init::Acc, a, m, b, k, m, k, n, alpha, lower);
 }
 
 /// Four columns `x[o + q·ld..][..4]`, `q < 4` (no closures: they would not inherit the target
