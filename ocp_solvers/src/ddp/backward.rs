@@ -394,7 +394,7 @@ fn value_gradient_sized<A: Arith>(
         -1.0,
         false,
     );
-    qv[ndx..].iter().zip(kff.iter()).fold(0.0, |s, (a, b)| A::madd(*a, *b, s))
+    qv[ndx..].iter().zip(kff.as_slice()).fold(0.0, |s, (a, b)| A::madd(*a, *b, s))
 }
 dispatch!(value_gradient, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64, value_gradient_generic);
 
@@ -504,12 +504,23 @@ fn box_gains(
 /// hinge penalty) is left alone, since shifting `Quu` cannot change it.
 fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, preg: f64) -> bool {
     let ndx = vxx.nrows();
+    let nz = nw.q.nrows();
     // the diagonals of Qxx (the leading block of the nz × nz `q`) and of Vxx
-    let qd = || nw.q.as_slice().iter().step_by(nw.q.nrows() + 1).take(ndx);
-    let vd = vxx.as_slice().iter().step_by(ndx + 1);
-    let scale = qd().fold(0.0f64, |m, a| m.max(a.abs()));
+    let (q, v) = (nw.q.as_slice(), vxx.as_slice());
+    assert!(ndx <= nz && q.len() == nz * nz && v.len() == ndx * ndx);
+    // `max`/`min` by comparisons (NaN ignored, as `f64::max`/`f64::min` do)
+    let mut scale = 0.0f64;
+    for i in 0..ndx {
+        let a = q[i * (nz + 1)].abs();
+        scale = if a > scale { a } else { scale };
+    }
     // no early exit (the diagonals are short); `&` keeps NaN failing as before
-    qd().zip(vd).fold(true, |ok, (q, v)| ok & (v - preg >= q.min(0.0) - scale))
+    let mut ok = true;
+    for i in 0..ndx {
+        let qi = q[i * (nz + 1)];
+        ok &= v[i * (ndx + 1)] - preg >= if qi < 0.0 { qi } else { 0.0 } - scale;
+    }
+    ok
 }
 
 impl DdpSolver {

@@ -346,7 +346,9 @@ impl Solver for DdpSolver {
         self.stop = f64::NAN;
         self.ffeas = if is_feasible { 0.0 } else { f64::NAN };
         let status = self.run(max_iter);
-        let all_finite = self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.as_slice().iter().all(|a| a.is_finite()));
+        // 0·a is ±0 for finite a and NaN otherwise: one branch-free reduction per vector
+        let all_finite =
+            self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.as_slice().iter().fold(0.0, |s, a| s + 0.0 * a) == 0.0);
         if !all_finite {
             return Ok(SolveStatus::NonFinite { node: self.problem.horizon() });
         }
