@@ -67,7 +67,14 @@ unsafe fn gemm_tile<A: Arith, const V: usize, const NC: usize, const MASKED: boo
                 InitAt::Zero => A::splat(0.0),
                 InitAt::From(c0, ld0) => tile_load::<A, V, MASKED>(c0.add(q * ld0 + 4 * v), v, tail),
             };
-            let r = A::fmadd(al, acc[q][v], base);
+            // α = ±1 (every product of the Riccati pass): an exact addition or subtraction,
+            // off the FMA pipes; α·AB alone for `Zero`
+            let r = match init {
+                InitAt::Zero if alpha == 1.0 => acc[q][v],
+                _ if alpha == 1.0 => A::add(acc[q][v], base),
+                _ if alpha == -1.0 => A::sub(base, acc[q][v]),
+                _ => A::fmadd(al, acc[q][v], base),
+            };
             if MASKED && v == V - 1 {
                 A::storem(out.add(4 * v), tail, r);
             } else {

@@ -33,6 +33,10 @@ pub(crate) trait Arith {
     fn fnmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
     /// `a·b` lane-wise.
     fn mul(a: Self::R, b: Self::R) -> Self::R;
+    /// `a + b` lane-wise.
+    fn add(a: Self::R, b: Self::R) -> Self::R;
+    /// `a − b` lane-wise.
+    fn sub(a: Self::R, b: Self::R) -> Self::R;
     /// Transpose of the 4×4 block whose columns are `r[0..4]`.
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4];
     /// A mask of the first `n ≤ 4` lanes.
@@ -144,6 +148,16 @@ impl Arith for Fused {
     fn mul(a: Self::R, b: Self::R) -> Self::R {
         // SAFETY: AVX is enabled in every caller.
         unsafe { std::arch::x86_64::_mm256_mul_pd(a, b) }
+    }
+    #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    #[inline(always)]
+    fn sub(a: Self::R, b: Self::R) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_sub_pd(a, b) }
     }
     #[inline(always)]
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
@@ -266,6 +280,14 @@ impl Arith for Plain {
     #[inline(always)]
     fn mul(a: Self::R, b: Self::R) -> Self::R {
         [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    #[inline(always)]
+    fn sub(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
     }
     #[inline(always)]
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
