@@ -33,8 +33,33 @@ pub(crate) trait Arith {
     fn fnmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
     /// `a·b` lane-wise.
     fn mul(a: Self::R, b: Self::R) -> Self::R;
+    /// `a + b` lane-wise.
+    fn add(a: Self::R, b: Self::R) -> Self::R;
+    /// `a − b` lane-wise.
+    fn sub(a: Self::R, b: Self::R) -> Self::R;
     /// Transpose of the 4×4 block whose columns are `r[0..4]`.
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4];
+    /// A mask of the first `n ≤ 4` lanes.
+    type M: Copy;
+    /// The mask of the first `n ≤ 4` lanes.
+    fn mask(n: usize) -> Self::M;
+    /// Loads the lanes of `m` from `x` (zero elsewhere).
+    ///
+    /// # Safety
+    /// The masked lanes of `x[0..4]` must be readable (the others are not accessed).
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R;
+    /// Stores the lanes of `m` into `y`.
+    ///
+    /// # Safety
+    /// The masked lanes of `y[0..4]` must be writable (the others are not accessed).
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R);
+    /// Lane `i < 4` (a constant after inlining).
+    fn lane(r: Self::R, i: usize) -> f64;
+    /// Lane `i < 4` broadcast to all lanes (`i` a constant after inlining).
+    fn splat_lane(r: Self::R, i: usize) -> Self::R;
+    /// Lane `t` from `b` where bit `t` of `mask` is set, from `a` otherwise (`mask < 16` a
+    /// constant after inlining).
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R;
 }
 
 /// AVX2 + FMA (only inside `#[target_feature(enable = "avx2,fma")]` code).
@@ -45,6 +70,39 @@ pub(crate) struct Plain;
 #[cfg(target_arch = "x86_64")]
 impl Arith for Fused {
     type R = std::arch::x86_64::__m256d;
+    type M = usize;
+    #[inline(always)]
+    fn mask(n: usize) -> Self::M {
+        n.min(4)
+    }
+    #[inline(always)]
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R {
+        use std::arch::x86_64::{_mm256_insertf128_pd, _mm256_zextpd128_pd256, _mm_load_sd, _mm_loadu_pd};
+        // not `vmaskmovpd` (slow on AMD): the lanes from 64- and 128-bit loads (a predictable
+        // branch: the mask is the same for a whole tile)
+        // SAFETY: the first m lanes are readable (the caller's contract); AVX is enabled in
+        // every caller.
+        unsafe {
+            match m {
+                0 => _mm256_zextpd128_pd256(std::arch::x86_64::_mm_setzero_pd()),
+                1 => _mm256_zextpd128_pd256(_mm_load_sd(x)),
+                2 => _mm256_zextpd128_pd256(_mm_loadu_pd(x)),
+                3 => _mm256_insertf128_pd::<1>(_mm256_zextpd128_pd256(_mm_loadu_pd(x)), _mm_load_sd(x.add(2))),
+                _ => std::arch::x86_64::_mm256_loadu_pd(x),
+            }
+        }
+    }
+    #[inline(always)]
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R) {
+        // not `vmaskmovpd` (microcoded stores on AMD): the lanes through the stack
+        let mut lanes = [0.0; 4];
+        // SAFETY: 4 writable lanes; AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(lanes.as_mut_ptr(), r) };
+        for (t, lt) in lanes.iter().enumerate().take(m) {
+            // SAFETY: lane t < m is writable (the caller's contract).
+            unsafe { *y.add(t) = *lt };
+        }
+    }
     #[inline(always)]
     fn madd(a: f64, b: f64, c: f64) -> f64 {
         a.mul_add(b, c)
@@ -92,6 +150,16 @@ impl Arith for Fused {
         unsafe { std::arch::x86_64::_mm256_mul_pd(a, b) }
     }
     #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_add_pd(a, b) }
+    }
+    #[inline(always)]
+    fn sub(a: Self::R, b: Self::R) -> Self::R {
+        // SAFETY: AVX is enabled in every caller.
+        unsafe { std::arch::x86_64::_mm256_sub_pd(a, b) }
+    }
+    #[inline(always)]
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
         use std::arch::x86_64::{_mm256_permute2f128_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd};
         // SAFETY: AVX is enabled in every caller (register-only shuffles).
@@ -109,10 +177,72 @@ impl Arith for Fused {
             ]
         }
     }
+    #[inline(always)]
+    fn lane(r: Self::R, i: usize) -> f64 {
+        use std::arch::x86_64::_mm_unpackhi_pd;
+        use std::arch::x86_64::{_mm256_castpd256_pd128, _mm256_cvtsd_f64, _mm256_extractf128_pd, _mm_cvtsd_f64};
+        // SAFETY: AVX is enabled in every caller (register-only shuffles).
+        unsafe {
+            match i {
+                0 => _mm256_cvtsd_f64(r),
+                1 => {
+                    let lo = _mm256_castpd256_pd128(r);
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo))
+                }
+                2 => _mm_cvtsd_f64(_mm256_extractf128_pd::<1>(r)),
+                _ => {
+                    let hi = _mm256_extractf128_pd::<1>(r);
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi))
+                }
+            }
+        }
+    }
+    #[inline(always)]
+    fn splat_lane(r: Self::R, i: usize) -> Self::R {
+        use std::arch::x86_64::_mm256_permute4x64_pd;
+        // SAFETY: AVX2 is enabled in every caller (register-only shuffles).
+        unsafe {
+            match i {
+                0 => _mm256_permute4x64_pd::<0x00>(r),
+                1 => _mm256_permute4x64_pd::<0x55>(r),
+                2 => _mm256_permute4x64_pd::<0xAA>(r),
+                _ => _mm256_permute4x64_pd::<0xFF>(r),
+            }
+        }
+    }
+    #[inline(always)]
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R {
+        use std::arch::x86_64::{_mm256_blendv_pd, _mm256_castsi256_pd, _mm256_setr_epi64x};
+        let m = |t: usize| if mask >> t & 1 == 1 { -1i64 } else { 0 };
+        // SAFETY: AVX is enabled in every caller (register-only blend; the constant mask folds
+        // into an immediate blend).
+        unsafe { _mm256_blendv_pd(a, b, _mm256_castsi256_pd(_mm256_setr_epi64x(m(0), m(1), m(2), m(3)))) }
+    }
 }
 
 impl Arith for Plain {
     type R = [f64; 4];
+    type M = usize;
+    #[inline(always)]
+    fn mask(n: usize) -> Self::M {
+        n.min(4)
+    }
+    #[inline(always)]
+    unsafe fn loadm(x: *const f64, m: Self::M) -> Self::R {
+        let mut r = [0.0; 4];
+        for (t, rt) in r.iter_mut().enumerate().take(m) {
+            // SAFETY: lane t < m is readable (the caller's contract).
+            *rt = unsafe { *x.add(t) };
+        }
+        r
+    }
+    #[inline(always)]
+    unsafe fn storem(y: *mut f64, m: Self::M, r: Self::R) {
+        for (t, rt) in r.iter().enumerate().take(m) {
+            // SAFETY: lane t < m is writable (the caller's contract).
+            unsafe { *y.add(t) = *rt };
+        }
+    }
     #[inline(always)]
     fn madd(a: f64, b: f64, c: f64) -> f64 {
         a * b + c
@@ -152,12 +282,41 @@ impl Arith for Plain {
         [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
     }
     #[inline(always)]
+    fn add(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    #[inline(always)]
+    fn sub(a: Self::R, b: Self::R) -> Self::R {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    #[inline(always)]
     fn transpose4(r: [Self::R; 4]) -> [Self::R; 4] {
         std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
+    }
+    #[inline(always)]
+    fn lane(r: Self::R, i: usize) -> f64 {
+        r[i]
+    }
+    #[inline(always)]
+    fn splat_lane(r: Self::R, i: usize) -> Self::R {
+        [r[i]; 4]
+    }
+    #[inline(always)]
+    fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R {
+        std::array::from_fn(|t| if mask >> t & 1 == 1 { b[t] } else { a[t] })
     }
 }
 
 pub(crate) use ocp_core::simd::fma_available;
+
+mod gemm;
+use gemm::extent;
+#[cfg(test)]
+pub(crate) use gemm::gemm_nn;
+pub(crate) use gemm::{gemm, Init};
+
+mod ldl;
+pub(crate) use ldl::{ldl4, solve_panels, solve_scalar};
 
 /// Copies the strict lower triangle of a square matrix into its upper triangle.
 #[inline]
@@ -185,214 +344,6 @@ pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
         y[i] = A::madd(a, x[i], y[i]);
         i += 1;
     }
-}
-
-/// Where `gemm` starts the destination from.
-#[derive(Clone, Copy)]
-pub(crate) enum Init<'a> {
-    /// `C += α·A·B`.
-    Acc,
-    /// `C = α·A·B`.
-    Zero,
-    /// `C = C₀ + α·A·B`, `C₀` column-major with the given leading dimension.
-    From(&'a [f64], usize),
-}
-
-/// [`Init`] at one tile: the pointer is at the tile's entry `(i, j)` of `C₀`.
-#[derive(Clone, Copy)]
-enum InitAt {
-    Acc,
-    Zero,
-    From(*const f64, usize),
-}
-
-/// A `4V × NC` register tile: `C[0..4V, 0..NC] = init + α·A[0..4V, 0..k]·B[0..k, 0..NC]` with the
-/// pointers at the tile's entries `(i, 0)` of `A`, `(0, j)` of `B` and `(i, j)` of `C`:
-/// `4V·NC` independent accumulators, one load per 4 rows and one broadcast per column at each `p`.
-///
-/// # Safety
-/// Every entry addressed (`a[p·lda + r]`, `b[q·ldb + p]`, `c[q·ldc + r]` and `C₀` likewise, for
-/// `r < 4V`, `q < NC`, `p < k`) must be in bounds of its allocation (checked once by [`gemm`]).
-#[inline(always)]
-unsafe fn gemm_tile<A: Arith, const V: usize, const NC: usize>(
-    c: *mut f64,
-    ldc: usize,
-    init: InitAt,
-    a: *const f64,
-    lda: usize,
-    b: *const f64,
-    ldb: usize,
-    k: usize,
-    alpha: f64,
-) {
-    let mut acc = [[A::splat(0.0); V]; NC];
-    let mut ap = a;
-    for p in 0..k {
-        let mut av = [A::splat(0.0); V];
-        for v in 0..V {
-            av[v] = A::loadp(ap.add(4 * v));
-        }
-        for q in 0..NC {
-            let s = A::splat(*b.add(q * ldb + p));
-            for v in 0..V {
-                acc[q][v] = A::fmadd(s, av[v], acc[q][v]);
-            }
-        }
-        ap = ap.wrapping_add(lda);
-    }
-    let al = A::splat(alpha);
-    for q in 0..NC {
-        let out = c.add(q * ldc);
-        for v in 0..V {
-            let base = match init {
-                InitAt::Acc => A::loadp(out.add(4 * v)),
-                InitAt::Zero => A::splat(0.0),
-                InitAt::From(c0, ld0) => A::loadp(c0.add(q * ld0 + 4 * v)),
-            };
-            A::storep(out.add(4 * v), A::fmadd(al, acc[q][v], base));
-        }
-    }
-}
-
-/// Columns `j..j + NC` over rows `r0..m`: 12-, 8- and 4-row tiles, then scalar rows.
-///
-/// # Safety
-/// As [`gemm_tile`] for rows `r0..m` of columns `j..j + NC` (checked once by [`gemm`]).
-#[inline(always)]
-unsafe fn gemm_cols<A: Arith, const NC: usize>(
-    c: *mut f64,
-    ldc: usize,
-    init: InitAt,
-    a: *const f64,
-    lda: usize,
-    b: *const f64,
-    ldb: usize,
-    m: usize,
-    k: usize,
-    j: usize,
-    r0: usize,
-    alpha: f64,
-) {
-    let bj = b.add(j * ldb);
-    let at = |i: usize| match init {
-        InitAt::From(c0, ld0) => InitAt::From(c0.wrapping_add(j * ld0 + i), ld0),
-        other => other,
-    };
-    let mut i = r0;
-    while NC <= 3 && i + 12 <= m {
-        gemm_tile::<A, 3, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 12;
-    }
-    if i + 8 <= m {
-        gemm_tile::<A, 2, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 8;
-    }
-    if i + 4 <= m {
-        gemm_tile::<A, 1, NC>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha);
-        i += 4;
-    }
-    while i < m {
-        for q in 0..NC {
-            let mut acc = 0.0;
-            for p in 0..k {
-                acc = A::madd(*bj.add(q * ldb + p), *a.add(p * lda + i), acc);
-            }
-            let o = c.add((j + q) * ldc + i);
-            let base = match at(i) {
-                InitAt::Acc => *o,
-                InitAt::Zero => 0.0,
-                InitAt::From(c0, ld0) => *c0.add(q * ld0),
-            };
-            *o = A::madd(alpha, acc, base);
-        }
-        i += 1;
-    }
-}
-
-/// Smallest slice length holding column-major `rows × cols` entries with leading dimension `ld`.
-#[inline(always)]
-fn extent(rows: usize, cols: usize, ld: usize) -> usize {
-    if rows == 0 || cols == 0 {
-        0
-    } else {
-        (cols - 1) * ld + rows
-    }
-}
-
-/// `C = init + α·A·B` for an `m × k` matrix `A`, `k × n` `B` and `m × n` `C`, all column-major
-/// with leading dimensions `lda`, `ldb`, `ldc` (the slices start at entry `(0, 0)`); with
-/// `lower`, a column group starting at column `j` only computes rows `4⌊j/4⌋..m` (the lower
-/// triangle and a few entries above it, so blocks start on 4-row boundaries). The groups depend
-/// on `m` only, so two `lower` products with the same `m` compute the same entries.
-///
-/// Panics when a slice is too short for its matrix (one check here; the tiles then address
-/// entries without further checks).
-#[inline(always)]
-pub(crate) fn gemm<A: Arith>(
-    c: &mut [f64],
-    ldc: usize,
-    init: Init,
-    a: &[f64],
-    lda: usize,
-    b: &[f64],
-    ldb: usize,
-    m: usize,
-    k: usize,
-    n: usize,
-    alpha: f64,
-    lower: bool,
-) {
-    assert!(c.len() >= extent(m, n, ldc));
-    if m == 0 || n == 0 {
-        return;
-    }
-    assert!(a.len() >= extent(m, k, lda) && b.len() >= extent(k, n, ldb));
-    let init = match init {
-        Init::Acc => InitAt::Acc,
-        Init::Zero => InitAt::Zero,
-        Init::From(c0, ld0) => {
-            assert!(c0.len() >= extent(m, n, ld0));
-            InitAt::From(c0.as_ptr(), ld0)
-        }
-    };
-    let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
-    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are more
-    // than 12 rows; 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers;
-    // measured slightly faster at exactly 12 rows) and for `lower` products (4-column groups
-    // start on the diagonal: 24 instead of 27 register columns of a 12 × 12 triangle)
-    let nc = if m > 12 && !lower { 3 } else { 4 };
-    let mut j = 0;
-    while j < n {
-        let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        // SAFETY: the tiles address rows r0..m < m of columns j..j + nc ≤ n of C (and C₀), rows
-        // r0..m of columns 0..k of A and rows 0..k of columns j..j + nc of B, all within the
-        // extents checked above.
-        unsafe {
-            match (n - j).min(nc) {
-                1 => gemm_cols::<A, 1>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                2 => gemm_cols::<A, 2>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                3 => gemm_cols::<A, 3>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-                _ => gemm_cols::<A, 4>(cp, ldc, init, ap, lda, bp, ldb, m, k, j, r0, alpha),
-            }
-        }
-        j += nc;
-    }
-}
-
-/// `C += α·A·B` for contiguous column-major `A` (`m × k`), `B` (`k × n`), `C` (`m × n`).
-#[inline(always)]
-#[cfg(test)]
-pub(crate) fn gemm_nn<A: Arith>(
-    c: &mut [f64],
-    a: &[f64],
-    b: &[f64],
-    m: usize,
-    k: usize,
-    n: usize,
-    alpha: f64,
-    lower: bool,
-) {
-    gemm::<A>(c, m, Init::Acc, a, m, b, k, m, k, n, alpha, lower);
 }
 
 /// Four columns `x[o + q·ld..][..4]`, `q < 4` (no closures: they would not inherit the target
@@ -461,71 +412,6 @@ pub(crate) fn symmetrize_lower<A: Arith>(m: &mut [f64], n: usize) {
     }
 }
 
-/// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix with `n` a multiple
-/// of 4 (left-looking over 4-column blocks, 4×4 register tiles; the upper triangle is scratch).
-/// Returns false on a non-positive, subnormal or non-finite pivot.
-#[inline(always)]
-pub(crate) fn cholesky4<A: Arith>(l: &mut [f64], n: usize) -> bool {
-    debug_assert_eq!(n & 3, 0);
-    let l = &mut l[..n * n];
-    // pivot checks, evaluated once at the end (a bad pivot only makes later entries NaN):
-    // `p ≥ MIN_POSITIVE` fails for p ≤ 0, subnormal p and NaN, `0·p` is NaN for p = ±∞
-    let (mut positive, mut inf) = (true, 0.0f64);
-    for j0 in (0..n).step_by(4) {
-        let mut d = [[0.0f64; 4]; 4];
-        let mut inv = [0.0f64; 4];
-        for i0 in (j0..n).step_by(4) {
-            // T = A[I, J] − Σ_{c < j0} L[I, c]·L[J, c]ᵀ
-            let mut t = load4::<A>(l, j0 * n + i0, n);
-            for cc in 0..j0 {
-                let col = &l[cc * n..cc * n + n];
-                let lc = A::load(&col[i0..]);
-                let lj = &col[j0..j0 + 4];
-                for q in 0..4 {
-                    t[q] = A::fnmadd(A::splat(lj[q]), lc, t[q]);
-                }
-            }
-            if i0 == j0 {
-                for q in 0..4 {
-                    A::store(&mut d[q], t[q]);
-                }
-                for q in 0..4 {
-                    let p = d[q][q];
-                    // normal pivots only: 1/p overflows for subnormal p
-                    positive &= p >= f64::MIN_POSITIVE;
-                    inf += 0.0 * p;
-                    // 1/√p = √p·(1/p): the square root and the division run in parallel
-                    // (the pivots are the serial chain of the factorisation)
-                    let s = p.sqrt();
-                    d[q][q] = s;
-                    inv[q] = s * (1.0 / p);
-                    for r in q + 1..4 {
-                        d[q][r] *= inv[q];
-                    }
-                    for q2 in q + 1..4 {
-                        for r in q2..4 {
-                            d[q2][r] -= d[q][r] * d[q][q2];
-                        }
-                    }
-                }
-                for q in 0..4 {
-                    A::store(&mut l[(j0 + q) * n + i0..], A::load(&d[q]));
-                }
-            } else {
-                // T := T·L_JJ⁻ᵀ
-                for q in 0..4 {
-                    for q2 in 0..q {
-                        t[q] = A::fnmadd(A::splat(d[q2][q]), t[q2], t[q]);
-                    }
-                    t[q] = A::mul(t[q], A::splat(inv[q]));
-                    A::store(&mut l[(j0 + q) * n + i0..], t[q]);
-                }
-            }
-        }
-    }
-    positive && inf == 0.0
-}
-
 /// Runs `$body` with the constant `$i` bound to each of the listed indices, in order: nested
 /// loops whose trip counts depend on an outer index are not fully unrolled by LLVM, so arrays of
 /// registers indexed by both would live on the stack; with `$i` constant they stay in registers.
@@ -539,66 +425,6 @@ macro_rules! for_each_const {
 }
 
 pub(crate) use for_each_const;
-
-/// Coefficients of [`solve_panel`] from the `C × C` Cholesky factor `l` (column-major, strict
-/// upper triangle unread): `inv[i] = 1/L[i, i]`, `fwd[j][i] = L[i, j]/L[j, j]` (columns scaled)
-/// and `bwd[j][i] = L[i, j]/L[i, i]` (rows scaled); the upper parts of `fwd` and `bwd` are junk.
-/// Scaling once here takes the multiplications off the serial chains of the panel solves.
-#[inline(always)]
-pub(crate) fn panel_factors<A: Arith, const C: usize>(
-    l: &[f64],
-    inv: &mut [f64; C],
-    fwd: &mut [[f64; C]; C],
-    bwd: &mut [[f64; C]; C],
-) {
-    const { assert!(C.is_multiple_of(4) && C <= 24) };
-    let l = &l[..C * C];
-    for (i, v) in inv.iter_mut().enumerate() {
-        *v = 1.0 / l[i * C + i];
-    }
-    for j in 0..C {
-        let s = A::splat(inv[j]);
-        for g in (0..C).step_by(4) {
-            let x = A::load(&l[j * C + g..]);
-            A::store(&mut fwd[j][g..], A::mul(x, s));
-            A::store(&mut bwd[j][g..], A::mul(x, A::load(&inv[g..])));
-        }
-    }
-}
-
-/// Solves `R·(L·Lᵀ) = B` for one 4-row panel held in registers: `y[i]` holds rows of column `i`
-/// of `B` on entry and of `R` on exit; `inv`, `fwd` and `bwd` are the [`panel_factors`] of the
-/// `C × C` Cholesky factor `L`. `C ≤ 24`.
-#[inline(always)]
-#[allow(clippy::reversed_empty_ranges)] // `0..J` with the constant `J = 0`
-pub(crate) fn solve_panel<A: Arith, const C: usize>(
-    y: &mut [A::R; C],
-    inv: &[f64; C],
-    fwd: &[[f64; C]; C],
-    bwd: &[[f64; C]; C],
-) {
-    const { assert!(C <= 24) };
-    // Y·Lᵀ = B, right-looking on the unscaled u_i = Y[:, i]·L[i, i]: once u_i is final, remove
-    // L[k, i]·Y[:, i] = fwd[i][k]·u_i from the later columns, then scale
-    for_each_const!(I in [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23] {
-        if I < C {
-            for k in I + 1..C {
-                y[k] = A::fnmadd(A::splat(fwd[I][k]), y[I], y[k]);
-            }
-            y[I] = A::mul(y[I], A::splat(inv[I]));
-        }
-    });
-    // R·L = Y from the last column, on the unscaled v_j = R[:, j]·L[j, j]:
-    // R[:, j]·L[j, k] = bwd[k][j]·v_j
-    for_each_const!(J in [23 22 21 20 19 18 17 16 15 14 13 12 11 10 9 8 7 6 5 4 3 2 1 0] {
-        if J < C {
-            for k in 0..J {
-                y[k] = A::fnmadd(A::splat(bwd[k][J]), y[J], y[k]);
-            }
-            y[J] = A::mul(y[J], A::splat(inv[J]));
-        }
-    });
-}
 
 /// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix (right-looking,
 /// column axpys). Returns false on a non-positive or non-finite pivot.
@@ -749,46 +575,6 @@ mod tests {
             symmetrize_lower::<A>(m.as_mut_slice(), n);
             assert_eq!(m, m.transpose());
             assert_eq!(m.lower_triangle(), lower.lower_triangle());
-        }
-        // padded Cholesky and the register panel solve
-        let g = DMatrix::from_fn(12, 12, |i, j| ((i * 12 + j) as f64 * 0.37).sin());
-        let mut spd = &g * g.transpose() + DMatrix::identity(12, 12);
-        for i in 9..12 {
-            for j in 0..12 {
-                spd[(i, j)] = if i == j { 1.0 } else { 0.0 };
-                spd[(j, i)] = spd[(i, j)];
-            }
-        }
-        let mut l = spd.clone();
-        assert!(cholesky4::<A>(l.as_mut_slice(), 12));
-        let l = l.lower_triangle();
-        assert!((&l * l.transpose() - &spd).amax() < 1e-12);
-        // junk in the strict upper triangle must stay unread
-        let mut lj = l.clone();
-        for j in 1..12 {
-            for i in 0..j {
-                lj[(i, j)] = f64::NAN;
-            }
-        }
-        let (mut inv, mut fwd, mut bwd) = ([0.0; 12], [[0.0; 12]; 12], [[0.0; 12]; 12]);
-        panel_factors::<A, 12>(lj.as_slice(), &mut inv, &mut fwd, &mut bwd);
-        let bm = DMatrix::from_fn(4, 12, |i, j| if j < 9 { (i + j) as f64 } else { 0.0 });
-        let mut y = [A::splat(0.0); 12];
-        for (j, yj) in y.iter_mut().enumerate() {
-            *yj = A::load(&bm.as_slice()[j * 4..]);
-        }
-        solve_panel::<A, 12>(&mut y, &inv, &fwd, &bwd);
-        let mut r = DMatrix::zeros(4, 12);
-        for (j, yj) in y.iter().enumerate() {
-            A::store(&mut r.as_mut_slice()[j * 4..], *yj);
-        }
-        assert!((r * &spd - bm).amax() < 1e-11);
-        let mut not_pd = -DMatrix::<f64>::identity(4, 4);
-        assert!(!cholesky4::<A>(not_pd.as_mut_slice(), 4));
-        for bad in [f64::INFINITY, f64::NAN, 0.0, 1e-310] {
-            let mut m = DMatrix::<f64>::identity(8, 8);
-            m[(5, 5)] = bad;
-            assert!(!cholesky4::<A>(m.as_mut_slice(), 8), "{bad}");
         }
         let t = A::transpose4([
             A::load(&[0.0, 1.0, 2.0, 3.0]),
