@@ -57,3 +57,17 @@ fn bad_study_options_give_clear_errors() {
     }
     assert!(!dir.exists(), "a failed command wrote {}", dir.display());
 }
+
+#[test]
+fn region_results_do_not_depend_on_the_thread_count() {
+    use quadruped::mpc::OcpKind;
+    use quadruped::study::{run_region, Plane, RegionSettings};
+    let s = RegionSettings { grid: 2, steady: 0.5, ..RegionSettings::default() };
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| run_region(&[OcpKind::Linear], Plane::VxWz, &s, &|| {})).unwrap()
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one.len(), 4);
+    assert_eq!(one, two, "the sweep differs between 1 and 2 threads");
+}
