@@ -61,7 +61,7 @@ fn bad_study_options_give_clear_errors() {
 #[test]
 fn region_results_do_not_depend_on_the_thread_count() {
     use quadruped::mpc::OcpKind;
-    use quadruped::study::{run_region, Plane, RegionSettings};
+    use quadruped::study::{run_region, to_csv, Plane, RegionSettings};
     let s = RegionSettings { grid: 2, steady: 0.5, ..RegionSettings::default() };
     let on = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -69,5 +69,6 @@ fn region_results_do_not_depend_on_the_thread_count() {
     };
     let (one, two) = (on(1), on(2));
     assert_eq!(one.len(), 4);
-    assert_eq!(one, two, "the sweep differs between 1 and 2 threads");
+    // compared as CSV text: every field printed, and NaN means (runs that fell) compare equal
+    assert_eq!(to_csv(&one), to_csv(&two), "the sweep differs between 1 and 2 threads");
 }

@@ -2,7 +2,7 @@
 //! the `quadruped` subcommands ([`crate::cli`]) run them, draw the figures and write the report.
 //!
 //! - [`region`]: viable operating regions over a grid of velocity commands (Figs. 3–4).
-//! - [`perturb`]: the lateral push while trotting in place and the largest survivable push (Figs. 5–6).
+//! - [`mod@perturb`]: the lateral push while trotting in place and the largest survivable push (Figs. 5–6).
 //! - [`report`]: `report.md`, the tables side by side with the paper's and the original code's numbers.
 
 pub mod perturb;
