@@ -51,6 +51,9 @@ pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box
             cells.extend(run_region(&[ocp], plane, &opts.settings, &|| bar.inc(1))?);
         }
         wall_s.push(t0.elapsed().as_secs_f64());
+        if progress {
+            bar.println(format!("region: {} done in {:.0} s", ocp.name(), t0.elapsed().as_secs_f64()));
+        }
     }
     bar.finish_and_clear();
     let mut counts = Vec::new();
