@@ -61,8 +61,10 @@ pub const SETTLING_TIME: f64 = 0.5;
 /// What a run measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoopMetrics {
-    /// Whether the robot fell (simulator fall criteria).
+    /// Whether the robot fell (simulator fall criteria) or the controller failed.
     pub fell: bool,
+    /// Why the controller stopped the run early (e.g. an infeasible whole-body QP), if it did.
+    pub failure: Option<String>,
     /// Simulated time reached (s).
     pub time: f64,
     /// Mean |v_xy − v_cmd| (m/s) after the ramp ended (and [`SETTLING_TIME`]), instantaneous
@@ -183,6 +185,20 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let mut fell = false;
     let mut base_drift = 0.0f64;
     let mut base_ref: Option<[f64; 3]> = None;
+    // a layer failing mid-run (an infeasible whole-body QP, a solver error) ends the run as a
+    // controller failure: the metrics so far are returned, with the reason
+    let mut failure: Option<String> = None;
+    macro_rules! attempt {
+        ($e:expr) => {
+            match $e {
+                Ok(v) => v,
+                Err(e) => {
+                    failure = Some(format!("t = {:.3} s: {}", sim.time(), e));
+                    break;
+                }
+            }
+        };
+    }
     for tick in 0..total {
         let (q, v) = (sim.q().to_vec(), sim.v().to_vec());
         let t = tick as f64 * sim.control_period();
@@ -197,38 +213,34 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                 }
             }
             let new_contacts = gait.contacts(0);
-            let (state, rz) = centroidal_state(&model, &mut data, &q, &v)?;
+            let (state, rz) = attempt!(centroidal_state(&model, &mut data, &q, &v));
             let feet_l: [[f64; 2]; 4] = std::array::from_fn(|i| {
                 let p = sim.contacts()[i].position;
                 let l = rz.inverse() * Vector3::new(p[0] - q[0], p[1] - q[1], 0.0);
                 [l[0], l[1]]
             });
             let cmd = command.value_at(t);
-            refs.update(&state, cmd).map_err(err)?;
-            let plan = planner
-                .plan(
-                    &gait,
-                    &FootstepInput {
-                        feet: feet_l.map(|f| Vector3::new(f[0], f[1], 0.0)),
-                        velocity: Vector3::new(state[6], state[7], 0.0),
-                        velocity_ref: Vector3::new(cmd.vx, cmd.vy, 0.0),
-                        angular_velocity_ref: Vector3::new(0.0, 0.0, cmd.wz),
-                        com_height: state[2],
-                    },
-                )
-                .map_err(err)?;
+            attempt!(refs.update(&state, cmd));
+            let plan = attempt!(planner.plan(
+                &gait,
+                &FootstepInput {
+                    feet: feet_l.map(|f| Vector3::new(f[0], f[1], 0.0)),
+                    velocity: Vector3::new(state[6], state[7], 0.0),
+                    velocity_ref: Vector3::new(cmd.vx, cmd.vy, 0.0),
+                    angular_velocity_ref: Vector3::new(0.0, 0.0, cmd.wz),
+                    com_height: state[2],
+                },
+            ));
             let targets = targets_from_plan(&plan, n, &feet_l);
             let t0 = Instant::now();
-            let out = mpc
-                .solve(&MpcInput {
-                    state,
-                    feet: feet_l,
-                    foot_velocity: [[0.0; 2]; 4],
-                    gait: &gait,
-                    references: refs.states(),
-                    targets: &targets,
-                })
-                .map_err(err)?;
+            let out = attempt!(mpc.solve(&MpcInput {
+                state,
+                feet: feet_l,
+                foot_velocity: [[0.0; 2]; 4],
+                gait: &gait,
+                references: refs.states(),
+                targets: &targets,
+            }));
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             (mpc_ms, mpc_max, mpc_count) = (mpc_ms + ms, mpc_max.max(ms), mpc_count + 1);
             if let Some(d) = out.phase_dt.filter(|d| d.is_finite() && *d > 0.0) {
@@ -245,7 +257,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                 if contacts[i] && !new_contacts[i] {
                     // lift-off: a new swing lasting until the next touchdown
                     let duration = gait.time_to_touchdown(foot).unwrap_or(gait.swing_duration(foot)).max(dt);
-                    swings[i].restart(duration).map_err(err)?;
+                    attempt!(swings[i].restart(duration));
                     swing_time[i] = 0.0;
                     let p = sim.contacts()[i].position;
                     swing_sample[i] =
@@ -277,19 +289,17 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
             }
         }
         let t1 = Instant::now();
-        let out = wbc
-            .step(&WbcInput {
-                q: &q,
-                v: &v,
-                contacts,
-                forces: forces_w,
-                swing: swing_ref,
-                base: BaseReference::default(),
-            })
-            .map_err(err)?;
+        let out = attempt!(wbc.step(&WbcInput {
+            q: &q,
+            v: &v,
+            contacts,
+            forces: forces_w,
+            swing: swing_ref,
+            base: BaseReference::default(),
+        }));
         let tau = out.tau;
         wbc_ms += t1.elapsed().as_secs_f64() * 1e3;
-        sim.step(&tau).map_err(err)?;
+        attempt!(sim.step(&tau));
         let cmd = command.value_at(t);
         observer(&LoopSample {
             time: sim.time(),
@@ -323,7 +333,8 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         }
     }
     Ok(LoopMetrics {
-        fell,
+        fell: fell || failure.is_some(),
+        failure,
         time: sim.time(),
         vel_err_mean: if err_n > 0 { err_sum / err_n as f64 } else { f64::NAN },
         vx_mean: if err_n > 0 { vel_sum[0] / err_n as f64 } else { f64::NAN },

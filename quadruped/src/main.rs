@@ -202,6 +202,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     s.wbc_ms_mean,
                     s.wall_s
                 );
+                if let Some(f) = &s.failure {
+                    println!("the controller stopped the run: {f}");
+                }
                 let d = out.display();
                 println!("log: {d}/walk.csv, summary: {d}/summary.json");
                 println!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");

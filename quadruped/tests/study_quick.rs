@@ -28,7 +28,7 @@ fn study_quick_writes_the_report_tables_and_figures() {
         let centre: Vec<&str> =
             csv.lines().filter(|l| l.split(',').nth(2) == Some("1") && l.split(',').nth(3) == Some("1")).collect();
         assert_eq!(centre.len(), 4);
-        assert!(centre.iter().all(|l| l.ends_with(",1")), "{plane}: centre not viable: {centre:?}");
+        assert!(centre.iter().all(|l| l.split(',').nth(12) == Some("1")), "{plane}: centre not viable: {centre:?}");
     }
     for png in
         ["region_vx-vy.png", "region_vx-wz.png", "perturb_angles.png", "perturb_velocity.png", "perturb_stance.png"]

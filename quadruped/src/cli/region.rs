@@ -52,7 +52,8 @@ pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box
         }
         wall_s.push(t0.elapsed().as_secs_f64());
         if progress {
-            bar.println(format!("region: {} done in {:.0} s", ocp.name(), t0.elapsed().as_secs_f64()));
+            let line = format!("region: {} done in {:.0} s", ocp.name(), t0.elapsed().as_secs_f64());
+            bar.suspend(|| eprintln!("{line}"));
         }
     }
     bar.finish_and_clear();

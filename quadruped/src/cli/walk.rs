@@ -71,8 +71,10 @@ pub struct WalkSummary {
     pub command: [f64; 3],
     /// Simulated time reached (s).
     pub duration_s: f64,
-    /// Whether the robot fell.
+    /// Whether the robot fell (or the controller failed).
     pub fell: bool,
+    /// Why the controller stopped early, if it did (e.g. an infeasible whole-body QP).
+    pub failure: Option<String>,
     /// Mean |v − v_cmd| after the ramp (m/s), horizontal base velocity.
     pub vel_err_mean: f64,
     /// Mean |ω_z − ω_z,cmd| after the ramp (rad/s).
@@ -190,6 +192,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         command: opts.command,
         duration_s: metrics.time,
         fell: metrics.fell,
+        failure: metrics.failure.clone(),
         vel_err_mean: metrics.vel_err_mean,
         yaw_rate_err_mean: metrics.yaw_rate_err_mean,
         mpc_ms_mean: metrics.mpc_ms_mean,

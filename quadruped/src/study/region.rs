@@ -133,8 +133,10 @@ pub struct RegionCell {
     pub j: usize,
     /// The command `(vx, vy, ωz)`.
     pub command: [f64; 3],
-    /// Whether the robot fell.
+    /// Whether the robot fell (or the controller failed).
     pub fell: bool,
+    /// Why the controller stopped the run, if it did.
+    pub failure: Option<String>,
     /// Simulated time reached (s).
     pub time: f64,
     /// Mean `(vx, vy, ωz)` over the steady window (heading frame; NaN if not reached).
@@ -180,6 +182,7 @@ pub fn run_cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, s: &RegionSettin
         j,
         command: [command.vx, command.vy, command.wz],
         fell: m.fell,
+        failure: m.failure,
         time: m.time,
         mean,
         viable,
@@ -254,10 +257,10 @@ pub fn axis_extents(cells: &[RegionCell], ocp: OcpKind, plane: Plane, s: &Region
 
 /// The cells as CSV (one header line, one row per cell).
 pub fn to_csv(cells: &[RegionCell]) -> String {
-    let mut out = String::from("ocp,plane,i,j,vx,vy,wz,fell,time,vx_mean,vy_mean,wz_mean,viable\n");
+    let mut out = String::from("ocp,plane,i,j,vx,vy,wz,fell,time,vx_mean,vy_mean,wz_mean,viable,failure\n");
     for c in cells {
         out.push_str(&format!(
-            "{},{},{},{},{:.4},{:.4},{:.4},{},{:.3},{:.4},{:.4},{:.4},{}\n",
+            "{},{},{},{},{:.4},{:.4},{:.4},{},{:.3},{:.4},{:.4},{:.4},{},\"{}\"\n",
             c.ocp,
             c.plane,
             c.i,
@@ -270,7 +273,8 @@ pub fn to_csv(cells: &[RegionCell]) -> String {
             c.mean[0],
             c.mean[1],
             c.mean[2],
-            c.viable as u8
+            c.viable as u8,
+            c.failure.as_deref().unwrap_or("").replace('"', "'")
         ));
     }
     out
@@ -288,6 +292,7 @@ mod tests {
             j,
             command: [0.0; 3],
             fell: !viable,
+            failure: None,
             time: 1.0,
             mean: [0.0; 3],
             viable,
