@@ -52,6 +52,7 @@ fn box_fddp_from_a_feasible_zero_rollout_converges_within_10_iterations() {
         let mut s = DdpSolver::new(kind, pb);
         let status = s.solve(&xs0, &us0, 100, true, None).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?} after {} iterations", s.iterations());
+        println!("{kind:?} from the feasible u = 0 rollout: {} iterations", s.iterations());
         assert!(s.iterations() <= 10, "{kind:?}: {} iterations", s.iterations());
         let frac = active_fraction(s.problem(), s.us());
         assert!(frac > 0.6, "the test case must have about 2/3 of the bounds active, got {frac}");
@@ -73,6 +74,7 @@ fn box_solvers_from_a_cold_start_converge_within_10_iterations_to_the_same_optim
         let mut s = DdpSolver::new(kind, pb);
         let status = s.solve(&xs0, &us0, 100, false, None).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?}");
+        println!("{kind:?} from a cold random start: {} iterations", s.iterations());
         assert!(s.iterations() <= 10, "{kind:?}: {} iterations", s.iterations());
         assert!(max_abs_diff(s.us(), reference.us()) < 1e-6);
         assert!((s.cost() - reference.cost()).abs() < 1e-8 * reference.cost().abs().max(1.0));
