@@ -187,7 +187,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 println!("{}", serde_json::to_string(&s)?);
             } else {
                 println!(
-                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; mean |v − v_cmd| {:.3} m/s, |ωz − ωz_cmd| {:.3} rad/s; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
+                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
                     s.ocp,
                     s.gait,
                     s.command[0],
@@ -195,8 +195,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     s.command[2],
                     if s.fell { "FELL" } else { "standing" },
                     s.duration_s,
-                    s.vel_err_mean,
-                    s.yaw_rate_err_mean,
+                    if s.vel_err_mean.is_finite() {
+                        format!(
+                            "mean |v − v_cmd| {:.3} m/s, |ωz − ωz_cmd| {:.3} rad/s",
+                            s.vel_err_mean, s.yaw_rate_err_mean
+                        )
+                    } else {
+                        "no tracking error: the run ended before the ramp and 0.5 s of settling were over".to_string()
+                    },
                     s.mpc_ms_mean,
                     s.mpc_ms_max,
                     s.wbc_ms_mean,
