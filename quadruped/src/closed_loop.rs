@@ -119,6 +119,18 @@ pub fn centroidal_state(
     Ok(([p[0], p[1], p[2], roll, pitch, 0.0, lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]], rz))
 }
 
+/// Base orientation `[roll, pitch, yaw]` and base velocity `[vx, vy, ωz]` of `(q, v)`: the
+/// horizontal velocity in the heading frame (yaw only) and the world yaw rate — the frame the
+/// velocity commands are given in.
+pub fn base_motion(q: &[f64], v: &[f64]) -> ([f64; 3], [f64; 3]) {
+    let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
+    let (roll, pitch, yaw) = rot.euler_angles();
+    let heading = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
+    let lin = heading.inverse() * (rot * Vector3::new(v[0], v[1], v[2]));
+    let wz = (rot * Vector3::new(v[3], v[4], v[5]))[2];
+    ([roll, pitch, yaw], [lin[0], lin[1], wz])
+}
+
 /// What the loop reports to an observer after every tick.
 #[derive(Debug, Clone, Copy)]
 pub struct LoopSample<'a> {
@@ -314,13 +326,10 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
         });
         if t >= steady_from {
             let cmd = command.value_at(t);
-            let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]));
-            let heading = Rotation3::from_axis_angle(&Vector3::z_axis(), rot.euler_angles().2);
-            let lin = heading.inverse() * (rot * Vector3::new(v[0], v[1], v[2]));
-            let wz = (rot * Vector3::new(v[3], v[4], v[5]))[2];
-            err_sum += ((lin[0] - cmd.vx).powi(2) + (lin[1] - cmd.vy).powi(2)).sqrt();
+            let (_, [vx, vy, wz]) = base_motion(&q, &v);
+            err_sum += ((vx - cmd.vx).powi(2) + (vy - cmd.vy).powi(2)).sqrt();
             wz_err += (wz - cmd.wz).abs();
-            vel_sum = [vel_sum[0] + lin[0], vel_sum[1] + lin[1], vel_sum[2] + wz];
+            vel_sum = [vel_sum[0] + vx, vel_sum[1] + vy, vel_sum[2] + wz];
             err_n += 1;
         }
         if t >= 1.0 {

@@ -2,6 +2,7 @@
 //! with the plots `perturb_angles.png`, `perturb_velocity.png` and `perturb_stance.png`.
 
 use super::study_plots::perturb_plots;
+use super::walk::create_out_dir;
 use crate::mpc::OcpKind;
 use crate::study::{perturb, PerturbRun, PerturbSettings};
 use rayon::prelude::*;
@@ -17,7 +18,7 @@ pub fn perturb_all(
     if ocps.is_empty() {
         return Err("perturb: no OCP given".into());
     }
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    create_out_dir(out)?;
     let runs: Result<Vec<PerturbRun>, _> = ocps.par_iter().map(|&o| perturb(o, settings)).collect();
     let runs = runs?;
     perturb_plots(out, &runs, settings)?;

@@ -9,7 +9,7 @@ use std::sync::Once;
 pub struct WalkTrace {
     /// Time (s).
     pub t: Vec<f64>,
-    /// Base linear velocity (world) and angular velocity z.
+    /// Base velocity `(vx, vy)` in the heading frame (the command's) and the yaw rate.
     pub vel: Vec<[f64; 3]>,
     /// Commanded `(vx, vy, ωz)`.
     pub cmd: Vec<[f64; 3]>,
@@ -29,7 +29,7 @@ const FEET: [&str; 4] = ["FL", "FR", "HL", "HR"];
 pub(crate) const COLORS: [RGBColor; 4] =
     [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44), RGBColor(214, 39, 40)];
 
-pub(crate) fn register_font() {
+fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
@@ -37,6 +37,31 @@ pub(crate) fn register_font() {
 }
 
 pub(crate) type Err = Box<dyn std::error::Error>;
+
+/// Draws a PNG of `size` pixels with `draw` on a white canvas (font registered) and writes it
+/// atomically to `path`: a temporary file renamed into place, removed if drawing fails.
+pub(crate) fn draw_png(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), Err>,
+) -> Result<(), Err> {
+    register_font();
+    let tmp = path.with_extension("tmp.png");
+    let drawn = (|| -> Result<(), Err> {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+        Ok(())
+    })();
+    match drawn {
+        Ok(()) => Ok(std::fs::rename(&tmp, path)?),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
 
 /// One chart of several named series `(name, values, colour, dashed)` against time, written
 /// atomically to `path`.
@@ -47,11 +72,7 @@ pub(crate) fn chart(
     t: &[f64],
     series: &[(String, Vec<f64>, RGBColor, bool)],
 ) -> Result<(), Err> {
-    register_font();
-    let tmp = path.with_extension("tmp.png");
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 420)).into_drawing_area();
-        root.fill(&WHITE)?;
+    draw_png(path, (1000, 420), |root| {
         let (t0, t1) = (t.first().copied().unwrap_or(0.0), t.last().copied().unwrap_or(1.0).max(1e-3));
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (_, v, _, _) in series {
@@ -64,7 +85,7 @@ pub(crate) fn chart(
             (lo, hi) = (0.0, 1.0);
         }
         let pad = ((hi - lo) * 0.08).max(1e-3);
-        let mut c = ChartBuilder::on(&root)
+        let mut c = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(12)
             .x_label_area_size(36)
@@ -83,10 +104,8 @@ pub(crate) fn chart(
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
             .draw()?;
-        root.present()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Writes `velocity.png`, `orientation.png`, `feet.png` (heights, and the stance diagram as

@@ -2,7 +2,7 @@
 //! timed together), with a progress bar; writes `region_<plane>.csv` and `region_<plane>.png`.
 
 use super::study_plots::region_plot;
-use super::walk::write_atomic;
+use super::walk::{create_out_dir, write_atomic};
 use crate::mpc::OcpKind;
 use crate::study::{count, run_region, to_csv, Plane, RegionCell, RegionCount, RegionSettings};
 use std::path::PathBuf;
@@ -38,7 +38,7 @@ pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box
     if opts.planes.is_empty() || opts.ocps.is_empty() {
         return Err("region: nothing to sweep (no plane or no OCP)".into());
     }
-    std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    create_out_dir(&opts.out)?;
     let g = opts.settings.grid;
     let total = (g * g * opts.planes.len() * opts.ocps.len()) as u64;
     let bar = if progress { indicatif::ProgressBar::new(total) } else { indicatif::ProgressBar::hidden() };

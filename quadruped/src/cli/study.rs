@@ -5,7 +5,7 @@
 use super::bench::bench_ocp;
 use super::perturb::perturb_all;
 use super::region::{region, RegionOptions};
-use super::walk::write_atomic;
+use super::walk::{create_out_dir, write_atomic};
 use crate::mpc::OcpKind;
 use crate::study::{render_report, PerturbSettings, Plane, RegionSettings, StudyResults};
 use std::path::PathBuf;
@@ -22,7 +22,7 @@ pub struct StudyOptions {
 /// Runs everything and writes `report.md` (atomically, last, so an interrupted study leaves the
 /// previous report intact).
 pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dyn std::error::Error>> {
-    std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    create_out_dir(&opts.out)?;
     let ocps = OcpKind::ALL.to_vec();
     let trials = if opts.quick { 200 } else { 5000 };
     let say = |m: &str| {

@@ -1,7 +1,7 @@
 //! PNG figures of the study: viable-region boundaries per plane (Figs. 3–4) and the perturbation
 //! plots (Figs. 5–6), written atomically.
 
-use super::plots::{chart, register_font, Err, COLORS};
+use super::plots::{chart, draw_png, Err, COLORS};
 use crate::mpc::OcpKind;
 use crate::study::{PerturbRun, PerturbSettings, Plane, RegionCell, RegionSettings};
 use plotters::prelude::*;
@@ -16,16 +16,12 @@ pub fn region_plot(
     cells: &[RegionCell],
     ocps: &[OcpKind],
 ) -> Result<(), Err> {
-    register_font();
-    let tmp = path.with_extension("tmp.png");
     let [ra, rb] = plane.ranges();
     let g = s.grid;
     let (ha, hb) = (0.5 * (ra.1 - ra.0) / (g - 1) as f64, 0.5 * (rb.1 - rb.0) / (g - 1) as f64);
-    {
-        let root = BitMapBackend::new(&tmp, (820, 760)).into_drawing_area();
-        root.fill(&WHITE)?;
+    draw_png(path, (820, 760), |root| {
         let title = format!("Viable region, plane {} ({}×{} grid)", plane.name(), g, g);
-        let mut c = ChartBuilder::on(&root)
+        let mut c = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(14)
             .x_label_area_size(40)
@@ -82,10 +78,8 @@ pub fn region_plot(
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
             .draw()?;
-        root.present()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// `perturb_angles.png`, `perturb_velocity.png` (both controllers overlaid, from 0.5 s before the
@@ -117,15 +111,11 @@ pub fn perturb_plots(dir: &Path, runs: &[PerturbRun], s: &PerturbSettings) -> Re
 }
 
 fn stance_plot(path: &Path, runs: &[PerturbRun], t0: f64, t1: f64, push: f64) -> Result<(), Err> {
-    register_font();
-    let tmp = path.with_extension("tmp.png");
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 420)).into_drawing_area();
-        root.fill(&WHITE)?;
+    draw_png(path, (1000, 420), |root| {
         let rows = (runs.len() * 4) as f64;
         // the left part of the x range holds the row names
         let left = t0 - 0.3 * (t1 - t0);
-        let mut c = ChartBuilder::on(&root)
+        let mut c = ChartBuilder::on(root)
             .caption("Stance (bars) around the push (red line)", ("sans-serif", 22))
             .margin(12)
             .x_label_area_size(36)
@@ -167,8 +157,6 @@ fn stance_plot(path: &Path, runs: &[PerturbRun], t0: f64, t1: f64, push: f64) ->
             }
         }
         c.draw_series(std::iter::once(PathElement::new(vec![(push, 0.0), (push, rows)], RED.stroke_width(2))))?;
-        root.present()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+        Ok(())
+    })
 }

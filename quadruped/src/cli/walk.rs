@@ -2,7 +2,7 @@
 //! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
 use super::plots::{write_plots, WalkTrace};
-use crate::closed_loop::{run_observed, LoopConfig, LoopMetrics, LoopSample};
+use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
 use crate::planning::{BaseVelocity, Gait};
 use serde::Serialize;
@@ -89,6 +89,11 @@ pub struct WalkSummary {
     pub wall_s: f64,
 }
 
+/// Creates the output folder `dir` (and its parents), with an error naming it.
+pub fn create_out_dir(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
 /// failure never leaves a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -150,7 +155,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     if opts.command.iter().any(|c| !c.is_finite()) {
         return Err("the velocity command must be finite".into());
     }
-    std::fs::create_dir_all(&opts.out).map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    create_out_dir(&opts.out)?;
     let config = LoopConfig::new(
         opts.ocp,
         opts.gait.gait()?,
@@ -166,15 +171,11 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     let metrics: LoopMetrics = run_observed(&config, &mut |s| {
         if k.is_multiple_of(CSV_EVERY) {
             csv_row(&mut csv, s);
-            let rot =
-                nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(s.q[6], s.q[3], s.q[4], s.q[5]));
-            let lin = rot * nalgebra::Vector3::new(s.v[0], s.v[1], s.v[2]);
-            let ang = rot * nalgebra::Vector3::new(s.v[3], s.v[4], s.v[5]);
-            let (r, p, y) = rot.euler_angles();
+            let (rpy, vel) = base_motion(s.q, s.v);
             trace.t.push(s.time);
-            trace.vel.push([lin[0], lin[1], ang[2]]);
+            trace.vel.push(vel);
             trace.cmd.push(s.command);
-            trace.rpy.push([r, p, y]);
+            trace.rpy.push(rpy);
             trace.foot_z.push(std::array::from_fn(|i| s.foot_positions[i][2]));
             trace.stance.push(s.contacts);
             trace.fz.push(std::array::from_fn(|i| s.contact_forces[i][2]));

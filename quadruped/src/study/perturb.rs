@@ -2,11 +2,11 @@
 //! base (−165 N for 11 ms, Δv ≈ 0.73 m/s), the base angles and velocities of the footstep and Δt
 //! controllers, the stance lengthening of the Δt controller, and the largest push each survives.
 
-use crate::closed_loop::{run, run_observed, LoopConfig, LoopError};
+use crate::closed_loop::{base_motion, run, run_observed, LoopConfig, LoopError};
 use crate::mpc::OcpKind;
-use crate::planning::{BaseVelocity, Foot, Gait};
+use crate::planning::Foot;
 use crate::sim::{BaseWrench, WrenchFrame};
-use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use serde::Serialize;
 
 /// The experiment's settings.
@@ -58,8 +58,7 @@ impl PerturbSettings {
     }
 
     fn config(&self, ocp: OcpKind, force: f64) -> Result<LoopConfig, LoopError> {
-        let gait = Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?;
-        let mut cfg = LoopConfig::new(ocp, gait, BaseVelocity::new(0.0, 0.0, 0.0), self.run_time);
+        let mut cfg = LoopConfig::trot(ocp, 0.0, self.run_time)?;
         cfg.push = Some(BaseWrench {
             force: Vector3::new(0.0, force, 0.0),
             torque: Vector3::zeros(),
@@ -115,14 +114,10 @@ pub fn pushed_run(ocp: OcpKind, s: &PerturbSettings) -> Result<(bool, PerturbTra
     let cfg = s.config(ocp, s.force)?;
     let mut trace = PerturbTrace::default();
     let m = run_observed(&cfg, &mut |x| {
-        let rot = UnitQuaternion::from_quaternion(Quaternion::new(x.q[6], x.q[3], x.q[4], x.q[5]));
-        let (r, p, y) = rot.euler_angles();
-        let heading = Rotation3::from_axis_angle(&Vector3::z_axis(), y);
-        let lin = heading.inverse() * (rot * Vector3::new(x.v[0], x.v[1], x.v[2]));
-        let ang = rot * Vector3::new(x.v[3], x.v[4], x.v[5]);
+        let (rpy, vel) = base_motion(x.q, x.v);
         trace.t.push(x.time);
-        trace.rpy.push([r, p, y]);
-        trace.vel.push([lin[0], lin[1], ang[2]]);
+        trace.rpy.push(rpy);
+        trace.vel.push(vel);
         trace.stance.push(x.contacts);
     })?;
     Ok((m.fell, trace))
@@ -177,7 +172,7 @@ pub fn perturb(ocp: OcpKind, s: &PerturbSettings) -> Result<PerturbRun, LoopErro
         }
     }
     let mass = crate::centroidal::CentroidalParams::default().mass;
-    let nominal = Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?.stance_duration(Foot::FL);
+    let nominal = s.config(ocp, 0.0)?.gait.stance_duration(Foot::FL);
     Ok(PerturbRun {
         ocp: ocp.name(),
         fell,

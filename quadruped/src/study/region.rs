@@ -7,7 +7,7 @@
 
 use crate::closed_loop::{run, LoopConfig, LoopError};
 use crate::mpc::OcpKind;
-use crate::planning::{BaseVelocity, Gait, RampParams};
+use crate::planning::{BaseVelocity, RampParams};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -164,9 +164,8 @@ pub struct RegionCount {
 pub fn run_cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, s: &RegionSettings) -> Result<RegionCell, LoopError> {
     let [ra, rb] = plane.ranges();
     let command = plane.command(s.axis_value(ra, i), s.axis_value(rb, j));
-    let gait = Gait::trot(0.32, 0.02).map_err(|e| LoopError(e.to_string()))?;
-    let mut cfg = LoopConfig::new(ocp, gait, command, 1.0);
-    cfg.ramp = s.ramp;
+    let mut cfg = LoopConfig::trot(ocp, 0.0, 1.0)?;
+    (cfg.command, cfg.ramp) = (command, s.ramp);
     let steady_from = cfg.steady_from()?;
     cfg.duration = steady_from + s.steady;
     let m = run(&cfg)?;
