@@ -3,8 +3,8 @@
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
-    cholesky, dispatch, for_each_const, gemm, ldl4, solve_panels, solve_right_llt, solve_scalar, symmetrize_from_lower,
-    symmetrize_lower, transpose, Arith, Init,
+    cholesky, column_masks, dispatch, for_each_const, gemm, gemm_runs, gemm_sparse, gemv_t_sparse, ldl4, solve_panels,
+    solve_right_llt, solve_scalar, symmetrize_from_lower, symmetrize_lower, transpose, Arith, Init, MAX_SPARSE_ROWS,
 };
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
@@ -94,6 +94,43 @@ fn q_function_sized<A: Arith>(
 ) {
     debug_assert!(ndx == d.lx.len() && nu == nw.nu);
     let nz = ndx + nu;
+    let (fx, fu) = (d.fx.as_slice(), d.fu.as_slice());
+    // the exact zeros of the Jacobians, found afresh at each pass (a node's structure may change
+    // with its model): sparse products when they pay (not below 8 states, where the dense
+    // products cost about as much as finding the zeros)
+    if (8..=MAX_SPARSE_ROWS).contains(&ndx) {
+        let masks = &mut nw.masks;
+        let nnx = column_masks::<A>(fx, ndx, ndx, masks);
+        let nnu = column_masks::<A>(fu, ndx, nu, &mut masks[ndx..]);
+        let form = |nnz: usize, cols: usize, masks: &[u64]| {
+            if SPARSE_DENSITY * nnz <= ndx * cols {
+                Form::Sparse
+            } else if masks.contains(&0) {
+                Form::Runs
+            } else {
+                Form::Dense
+            }
+        };
+        let (fx_form, fu_form) = (form(nnx, ndx, &masks[..ndx]), form(nnu, nu, &masks[ndx..nz]));
+        if fx_form != Form::Dense || fu_form != Form::Dense {
+            q_function_sparse::<A>(nw, d, vx1, vxx1, ndx, nu, fx_form, fu_form);
+            return;
+        }
+    }
+    q_function_dense::<A>(nw, d, vx1, vxx1, ndx, nu);
+}
+
+/// The dense products of [`q_function_sized`].
+#[inline(always)]
+fn q_function_dense<A: Arith>(
+    nw: &mut NodeWork,
+    d: &ActionData,
+    vx1: &DVector<f64>,
+    vxx1: &DMatrix<f64>,
+    ndx: usize,
+    nu: usize,
+) {
+    let nz = ndx + nu;
     let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
     let w = nw.w.as_mut_slice();
     let (wx, wu) = w.split_at_mut(ndx * ndx);
@@ -127,6 +164,62 @@ fn q_function_sized<A: Arith>(
     gemm::<A>(wx, ndx, Init::Zero, v, ndx, fx, ndx, ndx, ndx, ndx, 1.0, false);
     gemm::<A>(q, nz, Init::From(d.lxx.as_slice(), ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
 }
+/// A Jacobian at most `1/SPARSE_DENSITY` nonzero takes the entry-by-entry products.
+const SPARSE_DENSITY: usize = 4;
+
+/// How a product with a Jacobian on the right is formed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Form {
+    /// Entry by entry over the nonzeros of each column ([`gemm_sparse`]).
+    Sparse,
+    /// Dense over the runs of nonzero columns ([`gemm_runs`]).
+    Runs,
+    /// Dense.
+    Dense,
+}
+
+/// [`q_function_sized`] skipping the exact zeros of `[Fx Fu]` (column masks in `nw.masks`):
+/// `W = V'xx·[Fx Fu]`, `Wᵀ` by register transposes, then `Q = L + Wᵀ·[Fx Fu]` (`= [Fx Fu]ᵀ V'xx
+/// [Fx Fu]`, `V'xx` symmetric) and `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀ V'x`, every product with the
+/// Jacobian on the right, in the [`Form`] chosen for each of `Fx` and `Fu` (a dense `Fx` of a
+/// node whose `Fu` has zero columns takes [`gemm_runs`], which is dense for it).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn q_function_sparse<A: Arith>(
+    nw: &mut NodeWork,
+    d: &ActionData,
+    vx1: &DVector<f64>,
+    vxx1: &DMatrix<f64>,
+    ndx: usize,
+    nu: usize,
+    fx_form: Form,
+    fu_form: Form,
+) {
+    let nz = ndx + nu;
+    let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
+    let (mx, mu) = nw.masks.split_at(ndx);
+    // (no function pointer: it would not inherit the caller's target features)
+    macro_rules! product {
+        ($form:expr; $($arg:expr),*) => {
+            if $form == Form::Sparse { gemm_sparse::<A>($($arg),*) } else { gemm_runs::<A>($($arg),*) }
+        };
+    }
+    let w = nw.w.as_mut_slice();
+    product!(fx_form; w, ndx, Init::Zero, v, ndx, fx, ndx, mx, ndx, ndx, ndx, false);
+    product!(fu_form; &mut w[ndx * ndx..], ndx, Init::Zero, v, ndx, fu, ndx, mu, ndx, ndx, nu, false);
+    let wt = nw.fxfut.as_mut_slice();
+    transpose::<A>(wt, nz, w, ndx, ndx, nz);
+    let (wt, q) = (nw.fxfut.as_slice(), nw.q.as_mut_slice());
+    product!(fx_form; q, nz, Init::From(d.lxx.as_slice(), ndx), wt, nz, fx, ndx, mx, ndx, ndx, ndx, true);
+    let qu = &mut q[ndx * nz..];
+    product!(fu_form; qu, nz, Init::From(d.lxu.as_slice(), ndx), wt, nz, fu, ndx, mu, ndx, ndx, nu, false);
+    let (quu, wtu) = (&mut qu[ndx..], &wt[ndx..]);
+    product!(fu_form; quu, nz, Init::From(d.luu.as_slice(), nu), wtu, nz, fu, ndx, mu, nu, ndx, nu, true);
+    let (qx, qu) = nw.qv.as_mut_slice().split_at_mut(ndx);
+    gemv_t_sparse::<A>(qx, d.lx.as_slice(), fx, ndx, mx, vx1.as_slice());
+    gemv_t_sparse::<A>(qu, d.lu.as_slice(), fu, ndx, mu, vx1.as_slice());
+}
+
 dispatch!(
     q_function,
     fn(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),

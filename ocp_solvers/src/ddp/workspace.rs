@@ -32,6 +32,8 @@ pub(crate) struct NodeWork {
     pub ub: DVector<f64>,
     /// Scratch of size nu.
     pub tmp: DVector<f64>,
+    /// Nonzero rows of each column of `[Fx Fu]` (bit `i` for row `i`), when `ndx` allows it.
+    pub masks: Vec<u64>,
 }
 
 impl NodeWork {
@@ -52,6 +54,7 @@ impl NodeWork {
             lb: DVector::zeros(nu),
             ub: DVector::zeros(nu),
             tmp: DVector::zeros(nu),
+            masks: vec![0; ndx + nu],
         }
     }
 }

@@ -60,6 +60,8 @@ pub(crate) trait Arith {
     /// Lane `t` from `b` where bit `t` of `mask` is set, from `a` otherwise (`mask < 16` a
     /// constant after inlining).
     fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R;
+    /// Bit `t` set where lane `t` is not `0.0` (NaN included).
+    fn nonzero_bits(r: Self::R) -> u64;
 }
 
 /// AVX2 + FMA (only inside `#[target_feature(enable = "avx2,fma")]` code).
@@ -218,6 +220,12 @@ impl Arith for Fused {
         // into an immediate blend).
         unsafe { _mm256_blendv_pd(a, b, _mm256_castsi256_pd(_mm256_setr_epi64x(m(0), m(1), m(2), m(3)))) }
     }
+    #[inline(always)]
+    fn nonzero_bits(r: Self::R) -> u64 {
+        use std::arch::x86_64::{_mm256_cmp_pd, _mm256_movemask_pd, _mm256_setzero_pd, _CMP_NEQ_UQ};
+        // SAFETY: AVX is enabled in every caller (register-only compare).
+        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_NEQ_UQ>(r, _mm256_setzero_pd())) as u64 }
+    }
 }
 
 impl Arith for Plain {
@@ -305,6 +313,10 @@ impl Arith for Plain {
     fn blend(a: Self::R, b: Self::R, mask: usize) -> Self::R {
         std::array::from_fn(|t| if mask >> t & 1 == 1 { b[t] } else { a[t] })
     }
+    #[inline(always)]
+    fn nonzero_bits(r: Self::R) -> u64 {
+        r.iter().enumerate().fold(0, |bits, (t, x)| bits | (((*x != 0.0) as u64) << t))
+    }
 }
 
 pub(crate) use ocp_core::simd::fma_available;
@@ -317,6 +329,9 @@ pub(crate) use gemm::{gemm, Init};
 
 mod ldl;
 pub(crate) use ldl::{ldl4, solve_panels, solve_scalar};
+
+mod sparse;
+pub(crate) use sparse::{column_masks, gemm_runs, gemm_sparse, gemv_t_sparse, MAX_SPARSE_ROWS};
 
 /// Copies the strict lower triangle of a square matrix into its upper triangle.
 #[inline]
