@@ -61,13 +61,43 @@ pub fn assign_block(out: &mut DMatrixViewMut<'_, f64>, src: &DMatrixView<'_, f64
     }
 }
 
-/// `dst[r0.., c0..] = src` (whole `src`), one contiguous slice copy per column.
+/// `dst = src` for short slices (a block column): for up to 32 entries, moves of constant
+/// length instead of a `memcpy` call, whose overhead exceeds the copy of a dozen entries.
+/// Panics when the lengths differ.
+#[inline]
+pub fn copy_short(dst: &mut [f64], src: &[f64]) {
+    assert_eq!(dst.len(), src.len(), "copy_short: lengths differ");
+    let n = src.len();
+    if n > 32 {
+        dst.copy_from_slice(src);
+        return;
+    }
+    // two overlapping constant-length copies cover any n in [k, 2k]
+    macro_rules! two {
+        ($k:literal) => {{
+            let (a, b): ([f64; $k], [f64; $k]) =
+                (src[..$k].try_into().expect("length checked"), src[n - $k..].try_into().expect("length checked"));
+            dst[..$k].copy_from_slice(&a);
+            dst[n - $k..].copy_from_slice(&b);
+        }};
+    }
+    match n {
+        0 => {}
+        1 => dst[0] = src[0],
+        2..=3 => two!(2),
+        4..=7 => two!(4),
+        8..=15 => two!(8),
+        _ => two!(16),
+    }
+}
+
+/// `dst[r0.., c0..] = src` (whole `src`), one [`copy_short`] per column.
 #[inline]
 pub fn copy_block(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f64>) {
     let (ld, (nr, nc)) = (dst.nrows(), src.shape());
     let (d, s) = (dst.as_mut_slice(), src.as_slice());
     for j in 0..nc {
-        d[(c0 + j) * ld + r0..(c0 + j) * ld + r0 + nr].copy_from_slice(&s[j * nr..(j + 1) * nr]);
+        copy_short(&mut d[(c0 + j) * ld + r0..(c0 + j) * ld + r0 + nr], &s[j * nr..(j + 1) * nr]);
     }
 }
 
@@ -80,5 +110,25 @@ pub fn copy_block_transposed(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: 
         for i in 0..nr {
             d[(c0 + i) * ld + r0 + j] = s[j * nr + i];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn copy_short_copies_every_length() {
+        for n in 0..40 {
+            let src: Vec<f64> = (0..n).map(|i| i as f64 + 0.5).collect();
+            let mut dst = vec![-1.0; n];
+            copy_short(&mut dst, &src);
+            assert_eq!(dst, src, "n = {n}");
+        }
+        let src = DMatrix::from_fn(3, 2, |i, j| (10 * i + j) as f64);
+        let mut dst = DMatrix::zeros(5, 4);
+        copy_block(&mut dst, 1, 2, &src);
+        assert_eq!(dst.view((1, 2), (3, 2)), src);
+        assert_eq!(dst.sum(), src.sum());
     }
 }
