@@ -69,3 +69,56 @@ fn feedback_policy_matches_the_kkt_sensitivity() {
     let predicted = &u0 - &k0 * &dx;
     assert!((predicted - &s.us()[0]).amax() < 1e-6);
 }
+
+/// An LQR with the structure of an integrator and of swing feet: `A = I + Δt·[[0, I], [0, 0]]`
+/// (a quarter nonzero at most: the entry-by-entry products), `B` dense on half its columns and
+/// zero on the others (dense products over the runs of nonzero columns), or `B` with one entry per
+/// column (entry by entry too).
+fn structured_lqr(seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
+    use ocp_core::{ActionModel, DMatrix, DVector, ShootingProblem};
+    use rand::Rng;
+    use std::sync::Arc;
+    let (nx, nu, t) = (12, 12, 10);
+    let mut r = rng(seed);
+    let mut a = DMatrix::identity(nx, nx);
+    for k in 0..nx / 2 {
+        a[(k, nx / 2 + k)] = 0.02;
+    }
+    let b = DMatrix::from_fn(nx, nu, |i, j| match (sparse_b, (j / 3) % 2) {
+        (true, _) => f64::from(u8::from(i == j)) * r.random_range(0.5..1.5),
+        (false, 0) => r.random_range(-1.0..1.0),
+        (false, _) => 0.0,
+    });
+    let g = DMatrix::from_fn(nx, nx, |_, _| r.random_range(-1.0..1.0));
+    let q = DMatrix::identity(nx, nx) + g.transpose() * &g / nx as f64;
+    let h = DMatrix::from_fn(nu, nu, |_, _| r.random_range(-1.0..1.0));
+    let rr = DMatrix::identity(nu, nu) + h.transpose() * &h / nu as f64;
+    let m = ocp_models::LqrModel::new(
+        a,
+        b,
+        q,
+        rr,
+        DMatrix::zeros(nx, nu),
+        random_dvec(&mut r, nx, 0.1),
+        random_dvec(&mut r, nx, 1.0),
+        random_dvec(&mut r, nu, 1.0),
+    )
+    .unwrap();
+    let m: Arc<dyn ActionModel> = Arc::new(m);
+    ShootingProblem::new(random_dvec(&mut r, nx, 1.0), vec![m.clone(); t], m).unwrap()
+}
+
+#[test]
+fn sparse_jacobians_give_the_kkt_solution_too() {
+    for (seed, sparse_b) in [(1, false), (2, true), (3, false)] {
+        let (xs0, us0) = random_guess(&structured_lqr(seed, sparse_b), 50 + seed);
+        let mut kkt = KktSolver::new(structured_lqr(seed, sparse_b));
+        kkt.solve(&xs0, &us0, 1, false, None).unwrap();
+        for kind in [SolverKind::Ddp, SolverKind::Fddp] {
+            let mut s = DdpSolver::new(kind, structured_lqr(seed, sparse_b));
+            s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
+            let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
+            assert!(dx < 1e-9 && du < 1e-9, "{kind:?} sparse_b {sparse_b}: xs {dx:e}, us {du:e}");
+        }
+    }
+}
