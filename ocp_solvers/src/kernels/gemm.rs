@@ -90,7 +90,11 @@ unsafe fn gemm_tile<A: Arith, const V: usize, const NC: usize, const MASKED: boo
 /// # Safety
 /// As [`Arith::loadp`] (or [`Arith::loadm`] for the masked vector).
 #[inline(always)]
-unsafe fn tile_load<A: Arith, const V: usize, const MASKED: bool>(p: *const f64, v: usize, tail: A::M) -> A::R {
+pub(super) unsafe fn tile_load<A: Arith, const V: usize, const MASKED: bool>(
+    p: *const f64,
+    v: usize,
+    tail: A::M,
+) -> A::R {
     if MASKED && v == V - 1 {
         A::loadm(p, tail)
     } else {

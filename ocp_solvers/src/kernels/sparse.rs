@@ -6,7 +6,7 @@
 //! Skipping a term `0·a` leaves an accumulator unchanged (`fma(0, a, s) = s` for finite `a`), so
 //! the result equals the dense column sum over the same terms in the same order.
 
-use super::gemm::extent;
+use super::gemm::{extent, tile_load};
 use super::{gemm, Arith, Init};
 
 /// Largest row count of a sparse right factor (one `u64` mask per column).
@@ -59,12 +59,12 @@ unsafe fn sparse_tile<A: Arith, const V: usize, const MASKED: bool>(
         let s = A::splat(*b.add(p));
         let ap = a.add(p * lda);
         for (v, av) in acc.iter_mut().enumerate() {
-            *av = A::fmadd(s, load::<A, V, MASKED>(ap.add(4 * v), v, tail), *av);
+            *av = A::fmadd(s, tile_load::<A, V, MASKED>(ap.add(4 * v), v, tail), *av);
         }
     }
     for (v, av) in acc.into_iter().enumerate() {
         let r = match c0 {
-            Some(c0) => A::add(av, load::<A, V, MASKED>(c0.add(4 * v), v, tail)),
+            Some(c0) => A::add(av, tile_load::<A, V, MASKED>(c0.add(4 * v), v, tail)),
             None => av,
         };
         if MASKED && v == V - 1 {
@@ -72,19 +72,6 @@ unsafe fn sparse_tile<A: Arith, const V: usize, const MASKED: bool>(
         } else {
             A::storep(c.add(4 * v), r);
         }
-    }
-}
-
-/// Vector `v` of a tile column (masked for the last one of a `MASKED` tile).
-///
-/// # Safety
-/// As [`Arith::loadp`] (or [`Arith::loadm`] for the masked vector).
-#[inline(always)]
-unsafe fn load<A: Arith, const V: usize, const MASKED: bool>(p: *const f64, v: usize, tail: A::M) -> A::R {
-    if MASKED && v == V - 1 {
-        A::loadm(p, tail)
-    } else {
-        A::loadp(p)
     }
 }
 
