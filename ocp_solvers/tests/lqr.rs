@@ -75,7 +75,7 @@ fn feedback_policy_matches_the_kkt_sensitivity() {
 /// zero on the others (dense products over the runs of nonzero columns), or `B` with one entry per
 /// column (entry by entry too).
 fn structured_lqr(seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
-    use ocp_core::{ActionModel, DMatrix, DVector, ShootingProblem};
+    use ocp_core::{ActionModel, DMatrix, ShootingProblem};
     use rand::Rng;
     use std::sync::Arc;
     let (nx, nu, t) = (12, 12, 10);
