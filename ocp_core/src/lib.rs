@@ -12,7 +12,7 @@
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
 //! | proving hot paths allocation-free in tests | [`alloc_count`] |
-//! | run-time AVX2/FMA selection for vectorised kernels | [`simd`] |
+//! | run-time AVX2/FMA selection and 4-lane arithmetic for vectorised kernels | [`simd`] |
 //!
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
 //! solvers view them as faer matrices without copying.

@@ -47,117 +47,13 @@ pub struct LqrModel {
     bounds: Option<ControlBounds>,
 }
 
-/// 4-lane arithmetic of the matrix–vector sweeps: AVX2 + FMA registers (only inside
-/// `#[target_feature(enable = "avx2,fma")]` code) or plain arrays.
-trait Lanes {
-    type R: Copy;
-    /// `a·b + c` on scalars (fused or not).
-    fn madd(a: f64, b: f64, c: f64) -> f64;
-    /// Loads `x[0..4]`.
-    ///
-    /// # Safety
-    /// `x[0..4]` must be readable.
-    unsafe fn load(x: *const f64) -> Self::R;
-    fn splat(a: f64) -> Self::R;
-    /// `a·b + c` lane-wise.
-    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
-    fn add(a: Self::R, b: Self::R) -> Self::R;
-    fn to_array(a: Self::R) -> [f64; 4];
-    /// Stores `y[0..4]`.
-    ///
-    /// # Safety
-    /// `y[0..4]` must be writable.
-    unsafe fn store(y: *mut f64, r: Self::R);
-}
-
-/// AVX2 + FMA.
-#[cfg(target_arch = "x86_64")]
-struct Fused;
-/// Separate multiply and add (baseline target).
-struct Plain;
-
-#[cfg(target_arch = "x86_64")]
-impl Lanes for Fused {
-    type R = std::arch::x86_64::__m256d;
-    #[inline(always)]
-    fn madd(a: f64, b: f64, c: f64) -> f64 {
-        a.mul_add(b, c)
-    }
-    #[inline(always)]
-    unsafe fn load(x: *const f64) -> Self::R {
-        // SAFETY: 4 readable lanes (the caller's contract); AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_loadu_pd(x) }
-    }
-    #[inline(always)]
-    fn splat(a: f64) -> Self::R {
-        // SAFETY: AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_set1_pd(a) }
-    }
-    #[inline(always)]
-    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
-        // SAFETY: FMA is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_fmadd_pd(a, b, c) }
-    }
-    #[inline(always)]
-    fn add(a: Self::R, b: Self::R) -> Self::R {
-        // SAFETY: AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_add_pd(a, b) }
-    }
-    #[inline(always)]
-    fn to_array(a: Self::R) -> [f64; 4] {
-        let mut out = [0.0; 4];
-        // SAFETY: 4 writable lanes; AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), a) };
-        out
-    }
-    #[inline(always)]
-    unsafe fn store(y: *mut f64, r: Self::R) {
-        // SAFETY: 4 writable lanes (the caller's contract); AVX is enabled in every caller.
-        unsafe { std::arch::x86_64::_mm256_storeu_pd(y, r) }
-    }
-}
-
-impl Lanes for Plain {
-    type R = [f64; 4];
-    #[inline(always)]
-    fn madd(a: f64, b: f64, c: f64) -> f64 {
-        a * b + c
-    }
-    #[inline(always)]
-    unsafe fn load(x: *const f64) -> Self::R {
-        // SAFETY: 4 readable lanes (the caller's contract).
-        unsafe { x.cast::<[f64; 4]>().read_unaligned() }
-    }
-    #[inline(always)]
-    fn splat(a: f64) -> Self::R {
-        [a; 4]
-    }
-    #[inline(always)]
-    fn fmadd(a: Self::R, b: Self::R, c: Self::R) -> Self::R {
-        [a[0] * b[0] + c[0], a[1] * b[1] + c[1], a[2] * b[2] + c[2], a[3] * b[3] + c[3]]
-    }
-    #[inline(always)]
-    fn add(a: Self::R, b: Self::R) -> Self::R {
-        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
-    }
-    #[inline(always)]
-    fn to_array(a: Self::R) -> [f64; 4] {
-        a
-    }
-    #[inline(always)]
-    unsafe fn store(y: *mut f64, r: Self::R) {
-        // SAFETY: 4 writable lanes (the caller's contract).
-        unsafe { y.cast::<[f64; 4]>().write_unaligned(r) }
-    }
-}
-
 /// Columns of `M` times `x` at `4V` rows from `m`, which points at the entry `(r0, c0)` of a
 /// column-major matrix with `ld` rows, into two accumulator chains (even and odd columns).
 ///
 /// # Safety
 /// `m[j·ld + t]` must be readable for `j < x.len()`, `t < 4V`.
 #[inline(always)]
-unsafe fn sweep<L: Lanes, const V: usize>(m: *const f64, ld: usize, x: &[f64], e: &mut [L::R; V], o: &mut [L::R; V]) {
+unsafe fn sweep<L: Arith, const V: usize>(m: *const f64, ld: usize, x: &[f64], e: &mut [L::R; V], o: &mut [L::R; V]) {
     let mut p = m;
     let mut quads = x.chunks_exact(4);
     for xq in &mut quads {
@@ -166,10 +62,10 @@ unsafe fn sweep<L: Lanes, const V: usize>(m: *const f64, ld: usize, x: &[f64], e
             // SAFETY: the four columns of this chunk are < x.len(), rows 4v..4v + 4 ≤ 4V (the
             // caller's contract).
             unsafe {
-                e[v] = L::fmadd(L::load(p.add(4 * v)), s[0], e[v]);
-                o[v] = L::fmadd(L::load(p.add(ld + 4 * v)), s[1], o[v]);
-                e[v] = L::fmadd(L::load(p.add(2 * ld + 4 * v)), s[2], e[v]);
-                o[v] = L::fmadd(L::load(p.add(3 * ld + 4 * v)), s[3], o[v]);
+                e[v] = L::fmadd(L::loadp(p.add(4 * v)), s[0], e[v]);
+                o[v] = L::fmadd(L::loadp(p.add(ld + 4 * v)), s[1], o[v]);
+                e[v] = L::fmadd(L::loadp(p.add(2 * ld + 4 * v)), s[2], e[v]);
+                o[v] = L::fmadd(L::loadp(p.add(3 * ld + 4 * v)), s[3], o[v]);
             }
         }
         p = p.wrapping_add(4 * ld);
@@ -178,7 +74,7 @@ unsafe fn sweep<L: Lanes, const V: usize>(m: *const f64, ld: usize, x: &[f64], e
         let s = L::splat(xj);
         for v in 0..V {
             // SAFETY: column x.len() − remainder + c < x.len(), rows 4v..4v + 4 ≤ 4V.
-            let mv = unsafe { L::load(p.add(c * ld + 4 * v)) };
+            let mv = unsafe { L::loadp(p.add(c * ld + 4 * v)) };
             if c % 2 == 0 {
                 e[v] = L::fmadd(mv, s, e[v]);
             } else {
@@ -194,7 +90,7 @@ unsafe fn sweep<L: Lanes, const V: usize>(m: *const f64, ld: usize, x: &[f64], e
 /// As [`sweep`] for rows `r .. r + 4V` of both segments.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-unsafe fn mv_block<L: Lanes, const V: usize>(
+unsafe fn mv_block<L: Arith, const V: usize>(
     m: &[f64],
     ld: usize,
     r: usize,
@@ -217,8 +113,8 @@ unsafe fn mv_block<L: Lanes, const V: usize>(
     for v in 0..V {
         // SAFETY: rows i + 4v..i + 4v + 4 ≤ i + 4V of `y0` and `y` (checked above)
         unsafe {
-            let s = L::add(L::load(y0.as_ptr().add(i + 4 * v)), L::add(e[v], o[v]));
-            L::store(y.as_mut_ptr().add(i + 4 * v), s);
+            let s = L::add(L::loadp(y0.as_ptr().add(i + 4 * v)), L::add(e[v], o[v]));
+            L::storep(y.as_mut_ptr().add(i + 4 * v), s);
         }
     }
 }
@@ -228,7 +124,7 @@ unsafe fn mv_block<L: Lanes, const V: usize>(
 /// segments (one pass over `M`, `y` written once), scalar rows last. Panics when `m` is too
 /// short (one check; the sweeps then read without checks).
 #[inline(always)]
-fn mat_vec<L: Lanes>(
+fn mat_vec<L: Arith>(
     m: &[f64],
     ld: usize,
     r0: usize,
@@ -267,20 +163,22 @@ fn mat_vec<L: Lanes>(
 
 /// `a·b`, four interleaved chains (the lanes of one register).
 #[inline(always)]
-fn dot<L: Lanes>(a: &[f64], b: &[f64]) -> f64 {
+fn dot<L: Arith>(a: &[f64], b: &[f64]) -> f64 {
     // lane t accumulates the entries 4i + t (on a register)
     let mut acc = L::splat(0.0);
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail = ca.remainder().iter().zip(cb.remainder()).fold(0.0, |s, (x, y)| L::madd(*x, *y, s));
     for (x, y) in ca.zip(cb) {
         // SAFETY: chunks of exactly 4 entries
-        acc = unsafe { L::fmadd(L::load(x.as_ptr()), L::load(y.as_ptr()), acc) };
+        acc = unsafe { L::fmadd(L::loadp(x.as_ptr()), L::loadp(y.as_ptr()), acc) };
     }
-    let acc = L::to_array(acc);
+    let mut lanes = [0.0; 4];
+    L::store(&mut lanes, acc);
+    let acc = lanes;
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-use ocp_core::simd::fma_available;
+use ocp_core::simd::{fma_available, Arith, Fused, Plain};
 
 const LOCATION: Location = Location::Item("the LQR model");
 
@@ -412,7 +310,7 @@ impl LqrModel {
     /// `Lx = Q x + N u + q` and `Lu = R u + Nᵀx + r` into the data (only `Lx = Q x + q` without
     /// `u`); returns `ℓ = ½(xᵀLx + uᵀLu + qᵀx + rᵀu)` (the terminal `½xᵀQx + qᵀx` without `u`).
     #[inline(always)]
-    fn cost_and_gradient<L: Lanes>(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
+    fn cost_and_gradient<L: Arith>(&self, data: &mut ActionData, x: &[f64], u: Option<&[f64]>) -> f64 {
         let (nx, nz) = (self.nx(), self.h.nrows());
         let h = self.h.as_slice();
         let (qv, rv) = (self.qvec.as_slice(), self.rvec.as_slice());
@@ -434,7 +332,7 @@ impl LqrModel {
 
     /// `x⁺ = A x + B u + f` and the cost with its gradient.
     #[inline(always)]
-    fn calc_generic<L: Lanes>(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+    fn calc_generic<L: Arith>(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
         let nx = self.nx();
         mat_vec::<L>(self.ab.as_slice(), nx, 0, (0, x), Some((nx, u)), self.f.as_slice(), data.xnext.as_mut_slice());
         data.cost = self.cost_and_gradient::<L>(data, x, Some(u));
