@@ -244,11 +244,22 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
                 },
             ));
             let targets = targets_from_plan(&plan, n, &feet_l);
+            // a foot already flying continues its swing trajectory: its velocity and acceleration
+            // (real time) in L, for the Δt OCP's speed penalty; zero for one lifting off now
+            let in_l = |w: Vector3<f64>| {
+                let l = rz.inverse() * Vector3::new(w[0], w[1], 0.0);
+                [l[0], l[1]]
+            };
+            let flying = |i: usize| !contacts[i] && !new_contacts[i];
+            let foot_velocity = std::array::from_fn(|i| if flying(i) { in_l(swing_ref[i].velocity) } else { [0.0; 2] });
+            let foot_acceleration =
+                std::array::from_fn(|i| if flying(i) { in_l(swing_ref[i].acceleration) } else { [0.0; 2] });
             let t0 = Instant::now();
             let out = attempt!(mpc.solve(&MpcInput {
                 state,
                 feet: feet_l,
-                foot_velocity: [[0.0; 2]; 4],
+                foot_velocity,
+                foot_acceleration,
                 gait: &gait,
                 references: refs.states(),
                 targets: &targets,

@@ -78,6 +78,7 @@ fn stand(v0: [f64; 18]) -> (f64, f64, f64) {
                 state,
                 feet,
                 foot_velocity: [[0.0; 2]; 4],
+                foot_acceleration: [[0.0; 2]; 4],
                 gait: &gait,
                 references: refs.states(),
                 targets: &targets,

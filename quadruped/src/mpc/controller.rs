@@ -22,8 +22,10 @@ pub struct MpcInput<'a> {
     pub state: [f64; 12],
     /// Current foot positions (xy).
     pub feet: [[f64; 2]; 4],
-    /// Current foot velocities (xy) (Δt OCP speed penalty of a foot already flying).
+    /// Current foot velocities (xy, real time) (Δt OCP speed penalty of a foot already flying).
     pub foot_velocity: [[f64; 2]; 4],
+    /// Current foot accelerations (xy, real time) (Δt OCP speed penalty of a foot already flying).
+    pub foot_acceleration: [[f64; 2]; 4],
     /// The contact timeline from node 0 (rolled by the caller by one node per cycle).
     pub gait: &'a Gait,
     /// Reference states `x*[0 ..= n]`.
@@ -162,7 +164,7 @@ impl Mpc {
             v_lim: s.speed_limit,
             nodes: swing_nodes(input.gait, foot, k) as f64,
             v0: if first { input.foot_velocity[foot] } else { [0.0; 2] },
-            a0: [0.0; 2],
+            a0: if first { input.foot_acceleration[foot] } else { [0.0; 2] },
             origin: first.then_some(input.feet[foot]),
         }
     }

@@ -82,6 +82,7 @@ impl Scenario {
             state: self.state,
             feet: self.feet,
             foot_velocity: [[0.0; 2]; 4],
+            foot_acceleration: [[0.0; 2]; 4],
             gait: &self.gait,
             references: &self.references,
             targets: &self.targets,
