@@ -180,6 +180,12 @@ pub trait ActionModel: Send + Sync {
     fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]);
     /// Evaluates `Fx, Fu, Lx, Lu, Lxx, Lxu, Luu` at `(x, u)`.
     fn calc_diff(&self, data: &mut ActionData, x: &[f64], u: &[f64]);
+    /// [`Self::calc`] then [`Self::calc_diff`] at the same `(x, u)`, in one call; models that
+    /// share work between the two (one evaluation of the costs, one lock) override it.
+    fn calc_and_diff(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
+        self.calc(data, x, u);
+        self.calc_diff(data, x, u);
+    }
     /// Terminal evaluation `cost = ℓ_T(x)`; the default is the running cost at `u = 0` and
     /// `xnext = x` (a terminal node has no dynamics).
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {

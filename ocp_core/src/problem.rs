@@ -248,6 +248,22 @@ impl ShootingProblem {
         self.terminal.model.calc_diff_terminal(&mut self.terminal.data, xs[t].as_slice());
     }
 
+    /// [`Self::calc`] and [`Self::calc_diff`] at `(xs, us)` in one sweep over the nodes
+    /// ([`ActionModel::calc_and_diff`]); returns the total cost.
+    pub fn calc_and_diff(&mut self, xs: &[DVector<f64>], us: &[DVector<f64>]) -> Result<f64> {
+        self.check_trajectory(xs, us)?;
+        Ok(self.calc_and_diff_unchecked(xs, us))
+    }
+
+    /// [`Self::calc_and_diff`] without the shape checks.
+    pub fn calc_and_diff_unchecked(&mut self, xs: &[DVector<f64>], us: &[DVector<f64>]) -> f64 {
+        self.for_each_node(|k, n| n.model.calc_and_diff(&mut n.data, xs[k].as_slice(), us[k].as_slice()));
+        let t = self.nodes.len();
+        self.terminal.model.calc_terminal(&mut self.terminal.data, xs[t].as_slice());
+        self.terminal.model.calc_diff_terminal(&mut self.terminal.data, xs[t].as_slice());
+        self.cost()
+    }
+
     /// Total cost stored in the current datas (`Σ ℓ_k + ℓ_T`, summed in node order).
     pub fn cost(&self) -> f64 {
         self.nodes.iter().map(|n| n.data.cost).sum::<f64>() + self.terminal.data.cost

@@ -52,3 +52,40 @@ fn checker_validates_its_input() {
     let e = check_action_model(&m, &[0.0; 2], &[0.0; 1], &CheckOptions::default()).unwrap_err();
     assert!(e.to_string().contains("u of the checked point has size 1, expected 2"));
 }
+
+/// A model whose one-call evaluation forgets the cost.
+struct StaleCombined(Pendulumish);
+
+impl ActionModel for StaleCombined {
+    fn state(&self) -> &std::sync::Arc<dyn StateManifold> {
+        self.0.state()
+    }
+    fn nu(&self) -> usize {
+        self.0.nu()
+    }
+    fn create_data(&self) -> ActionData {
+        self.0.create_data()
+    }
+    fn calc(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
+        self.0.calc(d, x, u)
+    }
+    fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
+        self.0.calc_diff(d, x, u)
+    }
+    fn calc_and_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
+        self.0.calc(d, x, u);
+        self.0.calc_diff(d, x, u);
+        d.cost += 1e-6;
+    }
+}
+
+#[test]
+fn calc_and_diff_must_reproduce_calc_then_calc_diff() {
+    let (x, u) = ([0.3, 0.2], [0.1, -0.4]);
+    let rep = check_action_model(&Pendulumish::new(), &x, &u, &CheckOptions::default()).unwrap();
+    assert!(rep.block("calc_and_diff").unwrap().passed());
+    let rep = check_action_model(&StaleCombined(Pendulumish::new()), &x, &u, &CheckOptions::default()).unwrap();
+    let failed: Vec<_> = rep.failures().map(|b| b.name.clone()).collect();
+    assert_eq!(failed, vec!["calc_and_diff".to_string()]);
+    assert_eq!(rep.block("calc_and_diff").unwrap().worst, (0, 0));
+}

@@ -25,8 +25,9 @@ struct Estimates {
 ///
 /// Columns of `Fx` are `[f(x ⊕ h eⱼ) ⊖ f(x ⊕ −h eⱼ)] / 2h` measured from `f(x)`; Hessian columns
 /// difference the analytic gradient pulled back to the tangent space at `x`
-/// (`J_int,dx(x, ±h eⱼ)ᵀ · Lx(x ⊕ ±h eⱼ)`), which is exact on manifolds. Sizes and finiteness of
-/// `x` and `u` are validated first.
+/// (`J_int,dx(x, ±h eⱼ)ᵀ · Lx(x ⊕ ±h eⱼ)`), which is exact on manifolds. The report also holds
+/// a block `"calc_and_diff"`: [`ActionModel::calc_and_diff`] must reproduce `calc` + `calc_diff`
+/// to round-off. Sizes and finiteness of `x` and `u` are validated first.
 pub fn check_action_model(
     model: &dyn ActionModel,
     x: &[f64],
@@ -59,6 +60,27 @@ fn eval(model: &dyn ActionModel, d: &mut ActionData, x: &[f64], u: Option<&[f64]
             }
         }
     }
+}
+
+/// Every value and derivative of `calc` + `calc_diff` (in `d0`) against one `calc_and_diff` on a
+/// fresh data, as one block `"calc_and_diff"` (cost, `x⁺`, `Fx`, `Fu`, `Lx`, `Lu`, `Lxx`, `Lxu`,
+/// `Luu` in this order): the two must agree to round-off, `1000·ε·(1 + max |entry|)`.
+fn combined_evaluation(model: &dyn ActionModel, d0: &ActionData, x: &[f64], u: &[f64]) -> BlockReport {
+    let mut dc = model.create_data();
+    model.calc_and_diff(&mut dc, x, u);
+    let all = |d: &ActionData| -> Vec<f64> {
+        let mut v = vec![d.cost];
+        for b in [d.xnext.as_slice(), d.fx.as_slice(), d.fu.as_slice(), d.lx.as_slice(), d.lu.as_slice()] {
+            v.extend_from_slice(b);
+        }
+        for b in [d.lxx.as_slice(), d.lxu.as_slice(), d.luu.as_slice()] {
+            v.extend_from_slice(b);
+        }
+        v
+    };
+    let (want, got) = (all(d0), all(&dc));
+    let tol = 1e3 * f64::EPSILON * (1.0 + inf_norm(&want));
+    BlockReport::compare("calc_and_diff", want.len(), 1, &got, &want, tol)
 }
 
 fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptions) -> CheckReport {
@@ -171,6 +193,9 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
             let t = tol(hu, d0.luu.as_slice(), inf_norm(d0.lu.as_slice()));
             blocks.push(BlockReport::compare("Luu", nu, nu, d0.luu.as_slice(), est.luu.as_slice(), t));
         }
+    }
+    if let Some(u) = u {
+        blocks.push(combined_evaluation(model, &d0, x, u));
     }
     let subject = if u.is_some() { model.name().to_string() } else { format!("{} (terminal)", model.name()) };
     CheckReport { subject, blocks }

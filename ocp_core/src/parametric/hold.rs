@@ -136,6 +136,16 @@ impl ActionModel for HoldNode {
         self.model.calc_diff(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p, u);
         self.write_derivatives(data, true);
     }
+    fn calc_and_diff(&self, data: &mut ActionData, y: &[f64], u: &[f64]) {
+        let (x, p) = self.split(y);
+        if self.direct() {
+            Self::with_outer_derivatives(data, |d| self.model.calc_and_diff(d, x, p, u));
+        } else {
+            self.model.calc_and_diff(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p, u);
+            self.write_derivatives(data, true);
+        }
+        self.write_value(data, p);
+    }
     fn calc_terminal(&self, data: &mut ActionData, y: &[f64]) {
         let (x, p) = self.split(y);
         self.model.calc_terminal(&mut workspace::<HoldWorkspace>(&mut data.workspace).inner, x, p);

@@ -47,6 +47,12 @@ pub trait ParametricActionModel: Send + Sync {
     fn calc(&self, data: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]);
     /// All first derivatives of `f` and first and second derivatives of `ℓ` at `(x, p, u)`.
     fn calc_diff(&self, data: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]);
+    /// [`Self::calc`] then [`Self::calc_diff`] at the same `(x, p, u)`, in one call (models that
+    /// share work between the two override it).
+    fn calc_and_diff(&self, data: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        self.calc(data, x, p, u);
+        self.calc_diff(data, x, p, u);
+    }
     /// Terminal cost `ℓ_T(x, p)`; default: the running cost at `u = 0`.
     fn calc_terminal(&self, data: &mut ParametricData, x: &[f64], p: &[f64]) {
         crate::action::with_zero_controls(self.nu(), |u| self.calc(data, x, p, u));

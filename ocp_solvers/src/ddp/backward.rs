@@ -601,17 +601,16 @@ fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, preg: f64) -> bool {
     // the diagonals of Qxx (the leading block of the nz × nz `q`) and of Vxx
     let (q, v) = (nw.q.as_slice(), vxx.as_slice());
     assert!(ndx <= nz && q.len() == nz * nz && v.len() == ndx * ndx);
+    // SAFETY: i·(nz + 1) < nz² and i·(ndx + 1) < ndx² for i < ndx ≤ nz (lengths asserted)
+    let qd = |i: usize| unsafe { *q.get_unchecked(i * (nz + 1)) };
+    let vd = |i: usize| unsafe { *v.get_unchecked(i * (ndx + 1)) };
     // `max`/`min` by comparisons (NaN ignored, as `f64::max`/`f64::min` do)
-    let mut scale = 0.0f64;
-    for i in 0..ndx {
-        let a = q[i * (nz + 1)].abs();
-        scale = if a > scale { a } else { scale };
-    }
+    let scale = (0..ndx).fold(0.0f64, |s, i| if qd(i).abs() > s { qd(i).abs() } else { s });
     // no early exit (the diagonals are short); `&` keeps NaN failing as before
     let mut ok = true;
     for i in 0..ndx {
-        let qi = q[i * (nz + 1)];
-        ok &= v[i * (ndx + 1)] - preg >= if qi < 0.0 { qi } else { 0.0 } - scale;
+        let qi = qd(i);
+        ok &= vd(i) - preg >= if qi < 0.0 { qi } else { 0.0 } - scale;
     }
     ok
 }

@@ -243,12 +243,20 @@ impl DdpSolver {
     }
 
     fn run(&mut self, max_iter: usize) -> SolveStatus {
-        self.cost = self.problem.calc_unchecked(&self.w.xs, &self.w.us);
+        // the first iteration's derivatives with the values, in one sweep
+        let mut need_diff = max_iter == 0;
+        self.cost = if need_diff {
+            self.problem.calc_unchecked(&self.w.xs, &self.w.us)
+        } else {
+            self.problem.calc_and_diff_unchecked(&self.w.xs, &self.w.us)
+        };
         if !self.cost.is_finite() {
             let node = (0..self.problem.horizon()).find(|&k| !self.problem.running_data(k).cost.is_finite());
             return SolveStatus::NonFinite { node: node.unwrap_or(self.problem.horizon()) };
         }
-        let mut need_diff = true;
+        if !need_diff {
+            self.compute_gaps();
+        }
         for iter in 0..max_iter {
             self.iter = iter;
             if need_diff {

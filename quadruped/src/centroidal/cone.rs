@@ -48,6 +48,19 @@ impl FrictionCone {
         }
         (v, g, h)
     }
+    /// Value `k·½‖(F f − b)⁺‖²` alone.
+    pub fn value(&self, f: &Vector3<f64>) -> f64 {
+        let (rows, b, n) = self.rows();
+        let mut v = 0.0;
+        for r in 0..n {
+            let s = rows[r][0] * f[0] + rows[r][1] * f[1] + rows[r][2] * f[2] - b[r];
+            if s > 0.0 {
+                // the same sum as `eval`'s
+                v += 0.5 * self.weight * s * s;
+            }
+        }
+        v
+    }
     /// Largest violation `max_r (Ff − b)_r` (≤ 0 inside the cone).
     pub fn violation(&self, f: &Vector3<f64>) -> f64 {
         let (rows, b, n) = self.rows();

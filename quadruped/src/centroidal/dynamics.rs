@@ -137,15 +137,17 @@ impl CentroidalDynamics {
     pub fn jacobians(&self, x: &[f64], feet: &[[f64; 2]; 4], dt: f64, u: &[f64], j: StepJacobians<'_>) {
         let c = self.lever_origin(x);
         let implicit = self.scheme == Integration::Implicit;
-        let (fx, fu) = (j.fx, j.fu);
-        fx.as_mut_slice().fill(0.0);
+        // column-major 12 × 12 blocks: entry (r, c) at 12·c + r
+        let fx: &mut [f64; 144] = j.fx.as_mut_slice().try_into().expect("centroidal Fx is 12 × 12");
+        let fu: &mut [f64; 144] = j.fu.as_mut_slice().try_into().expect("centroidal Fu is 12 × 12");
+        fx.fill(0.0);
+        fu.fill(0.0);
         for k in 0..12 {
-            fx[(k, k)] = 1.0;
+            fx[13 * k] = 1.0;
         }
-        fu.as_mut_slice().fill(0.0);
         for k in 0..3 {
-            fx[(k, 6 + k)] = dt;
-            fx[(3 + k, 9 + k)] = dt;
+            fx[12 * (6 + k) + k] = dt;
+            fx[12 * (9 + k) + 3 + k] = dt;
         }
         let mut sum_fx = Matrix3::zeros();
         let mut fp = j.fp;
@@ -153,6 +155,7 @@ impl CentroidalDynamics {
             fp.as_mut_slice().fill(0.0);
         }
         let feet_fp = j.feet_col;
+        let (dtm, dt2m) = (dt * self.inv_mass, dt * dt * self.inv_mass);
         for i in 0..4 {
             if !self.contacts[i] {
                 continue;
@@ -161,15 +164,16 @@ impl CentroidalDynamics {
             let r = Vector3::new(feet[i][0], feet[i][1], 0.0);
             sum_fx += skew(&f);
             let ang = self.iw_inv * skew(&(r - c));
-            for a in 0..3 {
-                fu[(6 + a, 3 * i + a)] = dt * self.inv_mass;
+            for b in 0..3 {
+                let col = &mut fu[12 * (3 * i + b)..12 * (3 * i + b + 1)];
+                col[6 + b] = dtm;
                 if implicit {
-                    fu[(a, 3 * i + a)] = dt * dt * self.inv_mass;
+                    col[b] = dt2m;
                 }
-                for b in 0..3 {
-                    fu[(9 + a, 3 * i + b)] = dt * ang[(a, b)];
+                for a in 0..3 {
+                    col[9 + a] = dt * ang[(a, b)];
                     if implicit {
-                        fu[(3 + a, 3 * i + b)] = dt * dt * ang[(a, b)];
+                        col[3 + a] = dt * dt * ang[(a, b)];
                     }
                 }
             }
@@ -189,11 +193,11 @@ impl CentroidalDynamics {
         if self.lever == LeverArm::State {
             // ∂τ/∂p = Σ [f_i]×
             let m = self.iw_inv * sum_fx;
-            for a in 0..3 {
-                for b in 0..3 {
-                    fx[(9 + a, b)] = dt * m[(a, b)];
+            for b in 0..3 {
+                for a in 0..3 {
+                    fx[12 * b + 9 + a] = dt * m[(a, b)];
                     if implicit {
-                        fx[(3 + a, b)] += dt * dt * m[(a, b)];
+                        fx[12 * b + 3 + a] += dt * dt * m[(a, b)];
                     }
                 }
             }

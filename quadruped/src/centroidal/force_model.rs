@@ -226,43 +226,7 @@ impl ForceModel {
         // state tracking (× Δt)
         let mut total = state_tracking(&w.state, &st.spec.x_ref, x, scale, dti, d.as_deref_mut());
         if !st.spec.terminal {
-            // force regularisation (× Δt)
-            let w2 = w.force * w.force;
-            let mut lf = 0.0;
-            for j in 0..12 {
-                let e = u[j] - st.u_ref[j];
-                lf += 0.5 * w2 * e * e;
-                if let Some(d) = d.as_deref_mut() {
-                    d.lu[j] += scale * w2 * e;
-                    d.luu[(j, j)] += scale * w2;
-                    if let Some(i) = dti {
-                        d.lpu[(i, j)] += w2 * e;
-                    }
-                }
-            }
-            total += scale * lf;
-            if let (Some(d), Some(i)) = (d.as_deref_mut(), dti) {
-                d.lp[i] += lf;
-            }
-            // friction cone on stance feet
-            if self.cone.weight > 0.0 {
-                for i in 0..4 {
-                    if !st.spec.contacts[i] {
-                        continue;
-                    }
-                    let f = Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
-                    let (v, g, h) = self.cone.eval(&f);
-                    total += v;
-                    if let Some(d) = d.as_deref_mut() {
-                        for a in 0..3 {
-                            d.lu[3 * i + a] += g[a];
-                            for b in 0..3 {
-                                d.luu[(3 * i + a, 3 * i + b)] += h[(a, b)];
-                            }
-                        }
-                    }
-                }
-            }
+            total += self.force_costs(st, u, scale, dti, d.as_deref_mut());
         }
         // shoulder-to-contact penalty on stance feet
         if self.shoulder.weight > 0.0 {
@@ -275,10 +239,15 @@ impl ForceModel {
                 let (v, g, h) = self.shoulder.eval(&pos, &rpy, self.shoulders[i], feet[i]);
                 total += v;
                 let Some(d) = d.as_deref_mut() else { continue };
+                if v == 0.0 {
+                    // inactive hinge: zero gradient and Hessian
+                    continue;
+                }
+                let (lx, lxx) = (d.lx.as_mut_slice(), d.lxx.as_mut_slice());
                 for a in 0..6 {
-                    d.lx[a] += g[a];
+                    lx[a] += g[a];
                     for b in 0..6 {
-                        d.lxx[(a, b)] += h[(a, b)];
+                        lxx[12 * b + a] += h[(a, b)];
                     }
                 }
                 if self.layout.feet {
@@ -312,6 +281,62 @@ impl ForceModel {
         }
         total
     }
+
+    /// The force terms of [`Self::cost`]: `s·½‖w_f(u − u_ref)‖²` and the cone penalty of the
+    /// stance feet (value only without `d`).
+    fn force_costs(
+        &self,
+        st: &NodeState,
+        u: &[f64],
+        scale: f64,
+        dti: Option<usize>,
+        d: Option<&mut ParametricData>,
+    ) -> f64 {
+        let w2 = self.weights.force * self.weights.force;
+        let u: &[f64; 12] = u.try_into().expect("a force node has 12 controls");
+        let mut lf = 0.0;
+        for j in 0..12 {
+            let e = u[j] - st.u_ref[j];
+            lf += 0.5 * w2 * e * e;
+        }
+        let mut total = scale * lf;
+        let cone = self.cone.weight > 0.0;
+        let Some(d) = d else {
+            if cone {
+                for i in (0..4).filter(|&i| st.spec.contacts[i]) {
+                    total += self.cone.value(&Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]));
+                }
+            }
+            return total;
+        };
+        {
+            let lu: &mut [f64; 12] = d.lu.as_mut_slice().try_into().expect("a force node has 12 controls");
+            let luu: &mut [f64; 144] = d.luu.as_mut_slice().try_into().expect("a force node has 12 controls");
+            for j in 0..12 {
+                lu[j] += scale * w2 * (u[j] - st.u_ref[j]);
+                luu[13 * j] += scale * w2;
+            }
+            if cone {
+                for i in (0..4).filter(|&i| st.spec.contacts[i]) {
+                    let (v, g, h) = self.cone.eval(&Vector3::new(u[3 * i], u[3 * i + 1], u[3 * i + 2]));
+                    total += v;
+                    for a in 0..3 {
+                        lu[3 * i + a] += g[a];
+                        for b in 0..3 {
+                            luu[12 * (3 * i + b) + 3 * i + a] += h[(a, b)];
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(i) = dti {
+            for j in 0..12 {
+                d.lpu[(i, j)] += w2 * (u[j] - st.u_ref[j]);
+            }
+            d.lp[i] += lf;
+        }
+        total
+    }
 }
 
 impl ParametricActionModel for ForceModel {
@@ -337,14 +362,26 @@ impl ParametricActionModel for ForceModel {
         d.cost = self.cost(&st, x, p, u, None);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        self.derivatives(&self.read(), d, x, p, u);
+    }
+    /// One lock, one evaluation of the costs (with their derivatives).
+    fn calc_and_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         let st = self.read();
-        let feet = self.feet(&st, p);
+        st.dynamics.step(x, &self.feet(&st, p), self.dt(&st, p), u, d.xnext.as_mut_slice());
+        self.derivatives(&st, d, x, p, u);
+    }
+}
+
+impl ForceModel {
+    /// The Jacobians of the step and the cost with all its derivatives (`d.cost` included).
+    fn derivatives(&self, st: &NodeState, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        let feet = self.feet(st, p);
         let np = self.layout.np();
         let ParametricData { fx, fu, fp, .. } = d;
         st.dynamics.jacobians(
             x,
             &feet,
-            self.dt(&st, p),
+            self.dt(st, p),
             u,
             StepJacobians {
                 fx,
@@ -355,6 +392,6 @@ impl ParametricActionModel for ForceModel {
             },
         );
         d.clear_cost_derivatives();
-        d.cost = self.cost(&st, x, p, u, Some(d));
+        d.cost = self.cost(st, x, p, u, Some(d));
     }
 }
