@@ -91,24 +91,49 @@ pub fn copy_short(dst: &mut [f64], src: &[f64]) {
     }
 }
 
-/// `dst[r0.., c0..] = src` (whole `src`), one [`copy_short`] per column.
+/// `dst[r0.., c0..] = src` (whole `src`): column by column, with constant-length moves for
+/// columns of up to 24 rows (the length is dispatched once per block, not once per column).
+/// Panics when `src` does not fit at `(r0, c0)`.
 #[inline]
 pub fn copy_block(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f64>) {
     let (ld, (nr, nc)) = (dst.nrows(), src.shape());
+    assert!(r0 + nr <= ld && c0 + nc <= dst.ncols(), "copy_block: the block does not fit");
     let (d, s) = (dst.as_mut_slice(), src.as_slice());
-    for j in 0..nc {
-        copy_short(&mut d[(c0 + j) * ld + r0..(c0 + j) * ld + r0 + nr], &s[j * nr..(j + 1) * nr]);
+    macro_rules! columns {
+        ($($k:literal)*) => {
+            match nr {
+                0 => {}
+                $($k => {
+                    for j in 0..nc {
+                        let (dj, sj) = (&mut d[(c0 + j) * ld + r0..][..$k], &s[j * $k..][..$k]);
+                        let col: &[f64; $k] = sj.try_into().expect("length is constant");
+                        dj.copy_from_slice(col);
+                    }
+                })*
+                _ => {
+                    for j in 0..nc {
+                        d[(c0 + j) * ld + r0..][..nr].copy_from_slice(&s[j * nr..][..nr]);
+                    }
+                }
+            }
+        };
     }
+    columns!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24);
 }
 
-/// `dst[r0.., c0..] = srcᵀ`.
+/// `dst[r0.., c0..] = srcᵀ`. Panics when `srcᵀ` does not fit at `(r0, c0)`.
 #[inline]
 pub fn copy_block_transposed(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f64>) {
     let (ld, (nr, nc)) = (dst.nrows(), src.shape());
+    assert!(r0 + nc <= ld && c0 + nr <= dst.ncols(), "copy_block_transposed: the block does not fit");
+    if nr == 0 || nc == 0 {
+        return;
+    }
     let (d, s) = (dst.as_mut_slice(), src.as_slice());
-    for j in 0..nc {
-        for i in 0..nr {
-            d[(c0 + i) * ld + r0 + j] = s[j * nr + i];
+    // row i of `src` (stride nr) into column c0 + i of `dst`
+    for (i, col) in d[c0 * ld..(c0 + nr) * ld].chunks_exact_mut(ld).enumerate() {
+        for (dj, sj) in col[r0..r0 + nc].iter_mut().zip(s[i..].iter().step_by(nr)) {
+            *dj = *sj;
         }
     }
 }
@@ -125,10 +150,23 @@ mod tests {
             copy_short(&mut dst, &src);
             assert_eq!(dst, src, "n = {n}");
         }
-        let src = DMatrix::from_fn(3, 2, |i, j| (10 * i + j) as f64);
-        let mut dst = DMatrix::zeros(5, 4);
-        copy_block(&mut dst, 1, 2, &src);
-        assert_eq!(dst.view((1, 2), (3, 2)), src);
-        assert_eq!(dst.sum(), src.sum());
+    }
+
+    #[test]
+    fn blocks_are_copied_whole_and_in_place() {
+        // every dispatched column length and the generic one
+        for nr in [1, 3, 8, 12, 13, 24, 25, 30] {
+            for nc in [0, 1, 2, 7] {
+                let src = DMatrix::from_fn(nr, nc, |i, j| (100 * i + j) as f64 + 0.5);
+                let mut dst = DMatrix::zeros(nr + 3, nc + 2);
+                copy_block(&mut dst, 1, 2, &src);
+                assert_eq!(dst.view((1, 2), (nr, nc)), src);
+                assert_eq!(dst.sum(), src.sum());
+                let mut dst = DMatrix::zeros(nc + 3, nr + 2);
+                copy_block_transposed(&mut dst, 2, 1, &src);
+                assert_eq!(dst.view((2, 1), (nc, nr)), src.transpose());
+                assert_eq!(dst.sum(), src.sum());
+            }
+        }
     }
 }
