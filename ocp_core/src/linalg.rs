@@ -104,10 +104,11 @@ pub fn copy_block(dst: &mut DMatrix<f64>, r0: usize, c0: usize, src: &DMatrix<f6
             match nr {
                 0 => {}
                 $($k => {
+                    let (dp, sp) = (d.as_mut_ptr(), s.as_ptr());
                     for j in 0..nc {
-                        let (dj, sj) = (&mut d[(c0 + j) * ld + r0..][..$k], &s[j * $k..][..$k]);
-                        let col: &[f64; $k] = sj.try_into().expect("length is constant");
-                        dj.copy_from_slice(col);
+                        // SAFETY: rows r0..r0 + nr ≤ ld of column c0 + j < ncols of `dst` and
+                        // column j < nc of `src` (asserted above); distinct matrices
+                        unsafe { std::ptr::copy_nonoverlapping(sp.add(j * $k), dp.add((c0 + j) * ld + r0), $k) };
                     }
                 })*
                 _ => {

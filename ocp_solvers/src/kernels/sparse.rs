@@ -113,40 +113,52 @@ pub(crate) fn gemm_sparse<A: Arith>(
     let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
     let valid = if k == 64 { u64::MAX } else { (1u64 << k) - 1 };
     // one column at a time (a column of an identity-like factor has one or two terms: sharing
-    // rows between columns would multiply them), over at most 24 rows at a time
+    // rows between columns would multiply them), over at most 24 rows at a time; the row tiles
+    // are chosen once for the columns that start on the same row (all of them, or a group of 4
+    // with `lower`)
     let full = A::mask(4);
-    for (j, &mj) in masks[..n].iter().enumerate() {
-        let mask = mj & valid;
-        let mut i = if lower { (j.min(m) / 4) * 4 } else { 0 };
-        // SAFETY: rows i..m of column j of C and C₀, rows i..m of the columns p < k of A and
-        // rows p < k of column j of B: all within the extents checked above.
-        unsafe {
-            let bj = bp.add(j * ldb);
-            while i < m {
-                let rows = (m - i).min(24);
-                let (ci, ai) = (cp.add(j * ldc + i), ap.add(i));
-                let c0i = c0.map(|(p, ld)| p.add(j * ld + i));
-                let tail = A::mask(rows - (rows - 1) / 4 * 4);
-                macro_rules! tile {
-                    ($v:literal) => {
-                        if rows.is_multiple_of(4) {
-                            sparse_tile::<A, $v, false>(ci, c0i, ai, lda, bj, mask, full)
-                        } else {
-                            sparse_tile::<A, $v, true>(ci, c0i, ai, lda, bj, mask, tail)
+    let mut j = 0;
+    while j < n {
+        let i0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
+        let je = if lower { (j / 4 + 1) * 4 } else { n }.min(n);
+        let mut i = i0;
+        while i < m {
+            let rows = (m - i).min(24);
+            let tail = A::mask(rows - (rows - 1) / 4 * 4);
+            // SAFETY: rows i..i + rows ≤ m of the columns q < n of C and C₀, rows i..i + rows of
+            // the columns p < k of A and rows p < k of column q of B: all within the extents
+            // checked above.
+            macro_rules! tile {
+                ($v:literal, $masked:literal, $tail:expr) => {
+                    for q in j..je {
+                        unsafe {
+                            let c0i = c0.map(|(p, ld)| p.add(q * ld + i));
+                            let (cq, ai, bq) = (cp.add(q * ldc + i), ap.add(i), bp.add(q * ldb));
+                            sparse_tile::<A, $v, $masked>(cq, c0i, ai, lda, bq, masks[q] & valid, $tail);
                         }
-                    };
-                }
-                match rows.div_ceil(4) {
-                    1 => tile!(1),
-                    2 => tile!(2),
-                    3 => tile!(3),
-                    4 => tile!(4),
-                    5 => tile!(5),
-                    _ => tile!(6),
-                }
-                i += rows;
+                    }
+                };
             }
+            macro_rules! tiles {
+                ($v:literal) => {
+                    if rows.is_multiple_of(4) {
+                        tile!($v, false, full)
+                    } else {
+                        tile!($v, true, tail)
+                    }
+                };
+            }
+            match rows.div_ceil(4) {
+                1 => tiles!(1),
+                2 => tiles!(2),
+                3 => tiles!(3),
+                4 => tiles!(4),
+                5 => tiles!(5),
+                _ => tiles!(6),
+            }
+            i += rows;
         }
+        j = je;
     }
 }
 
