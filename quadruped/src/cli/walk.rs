@@ -79,6 +79,8 @@ pub struct WalkSummary {
     pub vel_err_mean: f64,
     /// Mean |ω_z − ω_z,cmd| after the ramp (rad/s).
     pub yaw_rate_err_mean: f64,
+    /// Mean base velocity `(vx, vy, ωz)` after the ramp, heading frame (m/s, rad/s).
+    pub velocity_mean: [f64; 3],
     /// Mean MPC cycle (ms).
     pub mpc_ms_mean: f64,
     /// Largest MPC cycle (ms).
@@ -196,6 +198,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         failure: metrics.failure.clone(),
         vel_err_mean: metrics.vel_err_mean,
         yaw_rate_err_mean: metrics.yaw_rate_err_mean,
+        velocity_mean: [metrics.vx_mean, metrics.vy_mean, metrics.wz_mean],
         mpc_ms_mean: metrics.mpc_ms_mean,
         mpc_ms_max: metrics.mpc_ms_max,
         wbc_ms_mean: metrics.wbc_ms_mean,
