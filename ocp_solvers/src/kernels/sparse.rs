@@ -239,10 +239,13 @@ pub(crate) fn gemv_t_sparse<A: Arith>(y: &mut [f64], y0: &[f64], b: &[f64], ldb:
     for (j, yj) in y.iter_mut().enumerate() {
         let mut mask = masks[j] & valid;
         let mut s = 0.0;
+        let bj = &b[j * ldb..];
         while mask != 0 {
             let p = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            s = A::madd(b[j * ldb + p], x[p], s);
+            // SAFETY: p < x.len() (masked by `valid`) and j·ldb + p lies within the extent of
+            // the x.len() × n `B` (asserted above)
+            s = unsafe { A::madd(*bj.get_unchecked(p), *x.get_unchecked(p), s) };
         }
         *yj = y0[j] + s;
     }
