@@ -282,6 +282,28 @@ impl ForceModel {
         total
     }
 
+    /// The Jacobians of the step and the cost with all its derivatives (`d.cost` included).
+    fn derivatives(&self, st: &NodeState, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
+        let feet = self.feet(st, p);
+        let np = self.layout.np();
+        let ParametricData { fx, fu, fp, .. } = d;
+        st.dynamics.jacobians(
+            x,
+            &feet,
+            self.dt(st, p),
+            u,
+            StepJacobians {
+                fx,
+                fu,
+                fp: (np > 0).then_some(fp),
+                feet_col: self.layout.feet.then_some(0),
+                dt_col: self.layout.dt_index(),
+            },
+        );
+        d.clear_cost_derivatives();
+        d.cost = self.cost(st, x, p, u, Some(d));
+    }
+
     /// The force terms of [`Self::cost`]: `s·½‖w_f(u − u_ref)‖²` and the cone penalty of the
     /// stance feet (value only without `d`).
     fn force_costs(
@@ -369,29 +391,5 @@ impl ParametricActionModel for ForceModel {
         let st = self.read();
         st.dynamics.step(x, &self.feet(&st, p), self.dt(&st, p), u, d.xnext.as_mut_slice());
         self.derivatives(&st, d, x, p, u);
-    }
-}
-
-impl ForceModel {
-    /// The Jacobians of the step and the cost with all its derivatives (`d.cost` included).
-    fn derivatives(&self, st: &NodeState, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let feet = self.feet(st, p);
-        let np = self.layout.np();
-        let ParametricData { fx, fu, fp, .. } = d;
-        st.dynamics.jacobians(
-            x,
-            &feet,
-            self.dt(st, p),
-            u,
-            StepJacobians {
-                fx,
-                fu,
-                fp: (np > 0).then_some(fp),
-                feet_col: self.layout.feet.then_some(0),
-                dt_col: self.layout.dt_index(),
-            },
-        );
-        d.clear_cost_derivatives();
-        d.cost = self.cost(st, x, p, u, Some(d));
     }
 }
