@@ -32,13 +32,30 @@ pub struct LoopConfig {
     /// An external push on the base, in the base frame (the paper's Figs. 5–6: −165 N lateral for
     /// 11 ms).
     pub push: Option<BaseWrench>,
+    /// Gain `g ∈ (0, 1]` of the executed gait timing under the Δt OCP: each MPC cycle the clock
+    /// rate moves toward the latest optimum, `rate ← rate + g·(dt/Δt* − rate)`. `1` executes each
+    /// cycle's optimum at once; see [`TIMING_GAIN`].
+    pub timing_gain: f64,
 }
+
+/// Default [`LoopConfig::timing_gain`]: a time constant of about three MPC cycles (60 ms). The Δt
+/// OCP's phase duration jumps between its bounds from one cycle to the next; executed at once
+/// (gain 1), those jumps made the trot oscillate and drift (docs/closed-loop.md).
+pub const TIMING_GAIN: f64 = 0.3;
 
 impl LoopConfig {
     /// A run of `gait` under `command` for `duration` seconds with the default settings of `ocp`
     /// and the original's ramp.
     pub fn new(ocp: OcpKind, gait: Gait, command: BaseVelocity, duration: f64) -> Self {
-        Self { mpc: MpcSettings::new(ocp), gait, command, ramp: RampParams::default(), duration, push: None }
+        Self {
+            mpc: MpcSettings::new(ocp),
+            gait,
+            command,
+            ramp: RampParams::default(),
+            duration,
+            push: None,
+            timing_gain: TIMING_GAIN,
+        }
     }
 
     /// A trot of period 0.32 s at `vx` for `duration` seconds with the given OCP.
@@ -193,6 +210,10 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let (mut err_sum, mut err_n, mut wz_err) = (0.0, 0usize, 0.0);
     let mut vel_sum = [0.0; 3];
     let steady_from = config.steady_from()?;
+    let gain = config.timing_gain;
+    if !(gain > 0.0 && gain <= 1.0) {
+        return Err(LoopError(format!("the timing gain must be in (0, 1], got {gain}")));
+    }
     let total = (config.duration / sim.control_period()).round() as usize;
     let mut fell = false;
     let mut base_drift = 0.0f64;
@@ -267,7 +288,7 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             (mpc_ms, mpc_max, mpc_count) = (mpc_ms + ms, mpc_max.max(ms), mpc_count + 1);
             if let Some(d) = out.phase_dt.filter(|d| d.is_finite() && *d > 0.0) {
-                rate = dt / d;
+                rate += gain * (dt / d - rate);
             }
             forces_w = std::array::from_fn(|i| {
                 rz * Vector3::new(out.forces[3 * i], out.forces[3 * i + 1], out.forces[3 * i + 2])

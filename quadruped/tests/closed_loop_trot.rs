@@ -61,3 +61,13 @@ fn every_ocp_recovers_from_the_papers_lateral_push_while_trotting_in_place() {
         assert!(!m.fell, "{ocp:?} fell at t = {} s after the push", m.time);
     }
 }
+
+#[test]
+fn a_timing_gain_outside_0_1_is_refused() {
+    for gain in [0.0, -0.5, 1.5, f64::NAN] {
+        let mut cfg = LoopConfig::trot(OcpKind::DtOptim, 0.3, 0.1).unwrap();
+        cfg.timing_gain = gain;
+        let e = run(&cfg).unwrap_err();
+        assert!(e.to_string().contains("timing gain must be in (0, 1]"), "{e}");
+    }
+}
