@@ -24,6 +24,9 @@ pub fn fma_available() -> bool {
 /// model's sweeps): AVX2 + FMA intrinsics ([`Fused`], only inside code compiled with
 /// `#[target_feature(enable = "avx2,fma")]` after [`fma_available`]) or plain arrays ([`Plain`]).
 pub trait Arith {
+    /// True for the hardware-register implementation ([`Fused`]): the one worth extra
+    /// size-specialised copies of a kernel (the baseline build keeps only the general one).
+    const HARDWARE: bool;
     /// A 4-lane register.
     type R: Copy;
     /// `a·b + c` on scalars.
@@ -88,6 +91,7 @@ pub struct Plain;
 
 #[cfg(target_arch = "x86_64")]
 impl Arith for Fused {
+    const HARDWARE: bool = true;
     type R = std::arch::x86_64::__m256d;
     type M = usize;
     #[inline(always)]
@@ -246,6 +250,7 @@ impl Arith for Fused {
 }
 
 impl Arith for Plain {
+    const HARDWARE: bool = false;
     type R = [f64; 4];
     type M = usize;
     #[inline(always)]

@@ -74,11 +74,11 @@ fn feedback_policy_matches_the_kkt_sensitivity() {
 /// (a quarter nonzero at most: the entry-by-entry products), `B` dense on half its columns and
 /// zero on the others (dense products over the runs of nonzero columns), or `B` with one entry per
 /// column (entry by entry too).
-fn structured_lqr(seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
+fn structured_lqr(nx: usize, seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
     use ocp_core::{ActionModel, DMatrix, ShootingProblem};
     use rand::Rng;
     use std::sync::Arc;
-    let (nx, nu, t) = (12, 12, 10);
+    let (nu, t) = (12, 10);
     let mut r = rng(seed);
     let mut a = DMatrix::identity(nx, nx);
     for k in 0..nx / 2 {
@@ -110,15 +110,36 @@ fn structured_lqr(seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
 
 #[test]
 fn sparse_jacobians_give_the_kkt_solution_too() {
-    for (seed, sparse_b) in [(1, false), (2, true), (3, false)] {
-        let (xs0, us0) = random_guess(&structured_lqr(seed, sparse_b), 50 + seed);
-        let mut kkt = KktSolver::new(structured_lqr(seed, sparse_b));
+    // 12, 20 and 21 states with 12 controls take the constant-size kernels, 16 the general ones
+    for nx in [12, 16, 20, 21] {
+        for (seed, sparse_b) in [(1, false), (2, true), (3, false)] {
+            let (xs0, us0) = random_guess(&structured_lqr(nx, seed, sparse_b), 50 + seed);
+            let mut kkt = KktSolver::new(structured_lqr(nx, seed, sparse_b));
+            kkt.solve(&xs0, &us0, 1, false, None).unwrap();
+            for kind in [SolverKind::Ddp, SolverKind::Fddp] {
+                let mut s = DdpSolver::new(kind, structured_lqr(nx, seed, sparse_b));
+                s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
+                let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
+                assert!(dx < 1e-9 && du < 1e-9, "{kind:?} nx {nx} sparse_b {sparse_b}: xs {dx:e}, us {du:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_constant_size_kernel_gives_the_kkt_solution() {
+    // dense Jacobians at the sizes with constant-size kernels (12 × 12; 20 and 21 states with 12
+    // controls) and next to them, from an infeasible start (FDDP's gap terms)
+    for (nx, nu) in [(12, 12), (20, 12), (21, 12), (20, 11), (22, 12)] {
+        let pb = || lqr_problem(nx, nu, 8, nx as u64);
+        let (xs0, us0) = random_guess(&pb(), 3);
+        let mut kkt = KktSolver::new(pb());
         kkt.solve(&xs0, &us0, 1, false, None).unwrap();
         for kind in [SolverKind::Ddp, SolverKind::Fddp] {
-            let mut s = DdpSolver::new(kind, structured_lqr(seed, sparse_b));
+            let mut s = DdpSolver::new(kind, pb());
             s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
             let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
-            assert!(dx < 1e-9 && du < 1e-9, "{kind:?} sparse_b {sparse_b}: xs {dx:e}, us {du:e}");
+            assert!(dx < 1e-9 && du < 1e-9, "{kind:?} {nx}×{nu}: xs {dx:e}, us {du:e}");
         }
     }
 }

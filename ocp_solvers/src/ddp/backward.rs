@@ -9,8 +9,46 @@ use crate::kernels::{
 use crate::options::SolverOptions;
 use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
 
-/// `ndx` and `nu` of the size-specialised fast paths (the quadruped's OCPs and the benchmark LQR).
+/// `ndx` and `nu` of the size-specialised fast paths inlined in every kernel (the force nodes of
+/// the linear and non-linear OCPs, the benchmark LQR).
 const FAST: usize = 12;
+
+/// State sizes of the force nodes with footholds (20) and with footholds and Δt (21), `nu = 12`:
+/// constant-size copies of the kernels, each [`hardware_copies`] function of its own.
+const WIDE: [usize; 2] = [20, 21];
+
+/// For each state size of [`WIDE`], a copy `$copy::<N>` of a kernel with the constant `N`, compiled
+/// with AVX2 + FMA on [`Fused`] registers and kept out of line: inlined into the dispatcher with
+/// the other sizes, the optimiser took minutes per copy over the one giant function.
+///
+/// # Safety
+/// The copies may only run where AVX2 and FMA are available (inside a [`dispatch`]ed `Fused` path).
+macro_rules! hardware_copies {
+    ($copy:ident, fn($($arg:ident: $ty:ty),*) -> $ret:ty, |$n:ident| $body:expr) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        #[inline(never)]
+        unsafe fn $copy<const N: usize>($($arg: $ty),*) -> $ret {
+            type A = crate::kernels::Fused;
+            let $n = N;
+            $body
+        }
+    };
+}
+
+/// Runs the [`hardware_copies`] copy `$copy` for the state size `$ndx` when it is one of [`WIDE`],
+/// `nu = 12` and `$A` holds hardware registers (returning its result from the caller).
+macro_rules! run_wide_copy {
+    ($A:ty, $ndx:expr, $nu:expr, $copy:ident($($arg:expr),*)) => {
+        #[cfg(target_arch = "x86_64")]
+        if <$A>::HARDWARE && $nu == 12 && WIDE.contains(&$ndx) {
+            // SAFETY: `$A` is `Fused`, whose kernels only run once AVX2 and FMA were detected
+            return unsafe {
+                if $ndx == WIDE[0] { $copy::<{ WIDE[0] }>($($arg),*) } else { $copy::<{ WIDE[1] }>($($arg),*) }
+            };
+        }
+    };
+}
 
 /// Why a backward pass stopped.
 pub(crate) enum BackwardFailure {
@@ -74,12 +112,19 @@ fn finite(v: &[f64]) -> bool {
 #[inline(always)]
 fn q_function_generic<A: Arith>(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) {
     // the sizes of the quadruped's OCPs: constant sizes through the inlined kernels
+    run_wide_copy!(A, d.lx.len(), nw.nu, q_function_wide(nw, d, vx1, vxx1));
     if d.lx.len() == FAST && nw.nu == FAST {
         q_function_sized::<A>(nw, d, vx1, vxx1, FAST, FAST);
     } else {
         q_function_sized::<A>(nw, d, vx1, vxx1, d.lx.len(), nw.nu);
     }
 }
+
+hardware_copies!(
+    q_function_wide,
+    fn(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),
+    |n| q_function_sized::<A>(nw, d, vx1, vxx1, n, 12)
+);
 
 /// [`q_function_generic`] with `ndx = d.lx.len()` and `nu = nw.nu` passed in (constants in the
 /// fast path; every slice is length-checked by the kernels).
@@ -403,14 +448,23 @@ fn unconstrained_gains_generic<A: Arith>(
         0 => true,
         4 => panel_gains::<A, 4>(nw, shift, kfb, kff, ndx),
         8 => panel_gains::<A, 8>(nw, shift, kfb, kff, ndx),
-        // the fast path: constant sizes
+        // the fast paths: constant sizes
         12 if nw.nu == FAST && ndx == FAST => panel_gains::<A, 12>(nw, shift, kfb, kff, FAST),
+        12 if nw.nu == FAST && WIDE.contains(&ndx) => {
+            run_wide_copy!(A, ndx, nw.nu, panel_gains_wide(nw, shift, kfb, kff));
+            panel_gains::<A, 12>(nw, shift, kfb, kff, ndx)
+        }
         12 => panel_gains::<A, 12>(nw, shift, kfb, kff, ndx),
         16 => panel_gains::<A, 16>(nw, shift, kfb, kff, ndx),
         20 => panel_gains::<A, 20>(nw, shift, kfb, kff, ndx),
         _ => panel_gains::<A, 24>(nw, shift, kfb, kff, ndx),
     }
 }
+hardware_copies!(
+    panel_gains_wide,
+    fn(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool,
+    |n| panel_gains::<A, 12>(nw, shift, kfb, kff, n)
+);
 dispatch!(
     unconstrained_gains,
     fn(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool,
@@ -420,12 +474,19 @@ dispatch!(
 /// `Vxx = Qxx − Qxu·K` (lower triangle, mirrored) `+ preg·I`.
 #[inline(always)]
 fn value_hessian_generic<A: Arith>(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) {
+    run_wide_copy!(A, vxx.nrows(), nw.nu, value_hessian_wide(nw, vxx, kfb, preg));
     if vxx.nrows() == FAST && nw.nu == FAST {
         value_hessian_sized::<A>(nw, vxx, kfb, preg, FAST, FAST);
     } else {
         value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nw.nu);
     }
 }
+
+hardware_copies!(
+    value_hessian_wide,
+    fn(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) -> (),
+    |n| value_hessian_sized::<A>(nw, vxx, kfb, preg, n, 12)
+);
 
 /// [`value_hessian_generic`] with the sizes passed in (constants in the fast path).
 #[inline(always)]
@@ -455,12 +516,17 @@ dispatch!(
 /// `Vx = Qx − Qxu·k`; returns `Qu·k`.
 #[inline(always)]
 fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64 {
+    run_wide_copy!(A, vx.len(), nw.nu, value_gradient_wide(nw, vx, kff));
     if vx.len() == FAST && nw.nu == FAST {
         value_gradient_sized::<A>(nw, vx, kff, FAST, FAST)
     } else {
         value_gradient_sized::<A>(nw, vx, kff, vx.len(), nw.nu)
     }
 }
+
+hardware_copies!(value_gradient_wide, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64, |n| {
+    value_gradient_sized::<A>(nw, vx, kff, n, 12)
+});
 
 /// [`value_gradient_generic`] with the sizes passed in (constants in the fast path).
 #[inline(always)]
@@ -500,12 +566,20 @@ fn gap_terms_generic<A: Arith>(
     f: &DVector<f64>,
     dx: &mut DVector<f64>,
 ) -> (f64, f64) {
+    // (any control size: the copies only depend on the state size)
+    run_wide_copy!(A, vx.len(), 12, gap_terms_wide(vx, vxx, f, dx));
     if vx.len() == FAST {
         gap_terms_sized::<A>(vx, vxx, f, dx, FAST)
     } else {
         gap_terms_sized::<A>(vx, vxx, f, dx, vx.len())
     }
 }
+
+hardware_copies!(
+    gap_terms_wide,
+    fn(vx: &mut DVector<f64>, vxx: &DMatrix<f64>, f: &DVector<f64>, dx: &mut DVector<f64>) -> (f64, f64),
+    |n| gap_terms_sized::<A>(vx, vxx, f, dx, n)
+);
 
 /// [`gap_terms_generic`] with the size passed in (a constant in the fast path).
 #[inline(always)]
