@@ -18,8 +18,9 @@ const FAST: usize = 12;
 const WIDE: [usize; 2] = [20, 21];
 
 /// For each state size of [`WIDE`], a copy `$copy::<N>` of a kernel with the constant `N`, compiled
-/// with AVX2 + FMA on [`Fused`] registers and kept out of line: inlined into the dispatcher with
-/// the other sizes, the optimiser took minutes per copy over the one giant function.
+/// with AVX2 + FMA on [`Fused`] registers and marked `#[inline(never)]`: inlined into the
+/// dispatcher with the other sizes, the large kernels (`Q` products, gains) took the optimiser
+/// minutes per copy over the one giant function (the small ones get inlined anyway, harmlessly).
 ///
 /// # Safety
 /// The copies may only run where AVX2 and FMA are available (inside a [`dispatch`]ed `Fused` path).
