@@ -33,37 +33,33 @@ impl FrictionCone {
         let b = [0.0, 0.0, 0.0, 0.0, -self.min_fz, self.max_fz.unwrap_or(0.0)];
         (f, b, if self.max_fz.is_some() { 6 } else { 5 })
     }
+    /// The rows `F`, their count `n` and the residuals `s = F f − b` (first `n` entries), one sum
+    /// shared by the value, its derivatives and the violation.
+    fn residuals(&self, f: &Vector3<f64>) -> ([[f64; 3]; 6], [f64; 6], usize) {
+        let (rows, b, n) = self.rows();
+        let s = std::array::from_fn(|r| rows[r][0] * f[0] + rows[r][1] * f[1] + rows[r][2] * f[2] - b[r]);
+        (rows, s, n)
+    }
     /// Value, gradient and Hessian with respect to the foot force `f`.
     pub fn eval(&self, f: &Vector3<f64>) -> (f64, Vector3<f64>, Matrix3<f64>) {
-        let (rows, b, n) = self.rows();
+        let (rows, s, n) = self.residuals(f);
         let (mut v, mut g, mut h) = (0.0, Vector3::zeros(), Matrix3::zeros());
-        for r in 0..n {
+        for r in (0..n).filter(|&r| s[r] > 0.0) {
             let a = Vector3::new(rows[r][0], rows[r][1], rows[r][2]);
-            let s = a.dot(f) - b[r];
-            if s > 0.0 {
-                v += 0.5 * self.weight * s * s;
-                g += self.weight * s * a;
-                h += self.weight * a * a.transpose();
-            }
+            v += 0.5 * self.weight * s[r] * s[r];
+            g += self.weight * s[r] * a;
+            h += self.weight * a * a.transpose();
         }
         (v, g, h)
     }
     /// Value `k·½‖(F f − b)⁺‖²` alone.
     pub fn value(&self, f: &Vector3<f64>) -> f64 {
-        let (rows, b, n) = self.rows();
-        let mut v = 0.0;
-        for r in 0..n {
-            let s = rows[r][0] * f[0] + rows[r][1] * f[1] + rows[r][2] * f[2] - b[r];
-            if s > 0.0 {
-                // the same sum as `eval`'s
-                v += 0.5 * self.weight * s * s;
-            }
-        }
-        v
+        let (_, s, n) = self.residuals(f);
+        s[..n].iter().filter(|&&sr| sr > 0.0).fold(0.0, |v, sr| v + 0.5 * self.weight * sr * sr)
     }
     /// Largest violation `max_r (Ff − b)_r` (≤ 0 inside the cone).
     pub fn violation(&self, f: &Vector3<f64>) -> f64 {
-        let (rows, b, n) = self.rows();
-        (0..n).map(|r| rows[r][0] * f[0] + rows[r][1] * f[1] + rows[r][2] * f[2] - b[r]).fold(f64::MIN, f64::max)
+        let (_, s, n) = self.residuals(f);
+        s[..n].iter().copied().fold(f64::MIN, f64::max)
     }
 }
