@@ -217,9 +217,16 @@ impl ForceModel {
     }
 
     /// Cost, and with `d` given, all cost derivatives (accumulated into zeroed blocks).
-    fn cost(&self, st: &NodeState, x: &[f64], p: &[f64], u: &[f64], mut d: Option<&mut ParametricData>) -> f64 {
-        let feet = self.feet(st, p);
-        let dt = self.dt(st, p);
+    fn cost(
+        &self,
+        st: &NodeState,
+        feet: &[[f64; 2]; 4],
+        dt: f64,
+        x: &[f64],
+        p: &[f64],
+        u: &[f64],
+        mut d: Option<&mut ParametricData>,
+    ) -> f64 {
         let dti = self.layout.dt_index();
         let scale = if self.layout.dt { dt } else { 1.0 };
         let w = &self.weights;
@@ -282,15 +289,24 @@ impl ForceModel {
         total
     }
 
-    /// The Jacobians of the step and the cost with all its derivatives (`d.cost` included).
-    fn derivatives(&self, st: &NodeState, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let feet = self.feet(st, p);
+    /// The Jacobians of the step at the footholds `feet` and phase duration `dt` (from
+    /// [`Self::feet`], [`Self::dt`]) and the cost with all its derivatives (`d.cost` included).
+    fn derivatives(
+        &self,
+        st: &NodeState,
+        feet: &[[f64; 2]; 4],
+        dt: f64,
+        d: &mut ParametricData,
+        x: &[f64],
+        p: &[f64],
+        u: &[f64],
+    ) {
         let np = self.layout.np();
         let ParametricData { fx, fu, fp, .. } = d;
         st.dynamics.jacobians(
             x,
-            &feet,
-            self.dt(st, p),
+            feet,
+            dt,
             u,
             StepJacobians {
                 fx,
@@ -301,7 +317,7 @@ impl ForceModel {
             },
         );
         d.clear_cost_derivatives();
-        d.cost = self.cost(st, x, p, u, Some(d));
+        d.cost = self.cost(st, feet, dt, x, p, u, Some(d));
     }
 
     /// The force terms of [`Self::cost`]: `s·½‖w_f(u − u_ref)‖²` and the cone penalty of the
@@ -379,17 +395,20 @@ impl ParametricActionModel for ForceModel {
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         let st = self.read();
-        let feet = self.feet(&st, p);
-        st.dynamics.step(x, &feet, self.dt(&st, p), u, d.xnext.as_mut_slice());
-        d.cost = self.cost(&st, x, p, u, None);
+        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
+        st.dynamics.step(x, &feet, dt, u, d.xnext.as_mut_slice());
+        d.cost = self.cost(&st, &feet, dt, x, p, u, None);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        self.derivatives(&self.read(), d, x, p, u);
+        let st = self.read();
+        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
+        self.derivatives(&st, &feet, dt, d, x, p, u);
     }
     /// One lock, one evaluation of the costs (with their derivatives).
     fn calc_and_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         let st = self.read();
-        st.dynamics.step(x, &self.feet(&st, p), self.dt(&st, p), u, d.xnext.as_mut_slice());
-        self.derivatives(&st, d, x, p, u);
+        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
+        st.dynamics.step(x, &feet, dt, u, d.xnext.as_mut_slice());
+        self.derivatives(&st, &feet, dt, d, x, p, u);
     }
 }
