@@ -38,11 +38,17 @@ macro_rules! hardware_copies {
 }
 
 /// Runs the [`hardware_copies`] copy `$copy` for the state size `$ndx` when it is one of [`WIDE`],
-/// `nu = 12` and `$A` holds hardware registers (returning its result from the caller).
+/// `nu = 12` (when given: the gap terms have no control size) and `$A` holds hardware registers
+/// (returning its result from the caller).
 macro_rules! run_wide_copy {
     ($A:ty, $ndx:expr, $nu:expr, $copy:ident($($arg:expr),*)) => {
+        if $nu == 12 {
+            run_wide_copy!($A, $ndx, $copy($($arg),*));
+        }
+    };
+    ($A:ty, $ndx:expr, $copy:ident($($arg:expr),*)) => {
         #[cfg(target_arch = "x86_64")]
-        if <$A>::HARDWARE && $nu == 12 && WIDE.contains(&$ndx) {
+        if <$A>::HARDWARE && WIDE.contains(&$ndx) {
             // SAFETY: `$A` is `Fused`, whose kernels only run once AVX2 and FMA were detected
             return unsafe {
                 if $ndx == WIDE[0] { $copy::<{ WIDE[0] }>($($arg),*) } else { $copy::<{ WIDE[1] }>($($arg),*) }
@@ -567,8 +573,7 @@ fn gap_terms_generic<A: Arith>(
     f: &DVector<f64>,
     dx: &mut DVector<f64>,
 ) -> (f64, f64) {
-    // (any control size: the copies only depend on the state size)
-    run_wide_copy!(A, vx.len(), 12, gap_terms_wide(vx, vxx, f, dx));
+    run_wide_copy!(A, vx.len(), gap_terms_wide(vx, vxx, f, dx));
     if vx.len() == FAST {
         gap_terms_sized::<A>(vx, vxx, f, dx, FAST)
     } else {
