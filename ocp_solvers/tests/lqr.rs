@@ -75,6 +75,12 @@ fn feedback_policy_matches_the_kkt_sensitivity() {
 /// zero on the others (dense products over the runs of nonzero columns), or `B` with one entry per
 /// column (entry by entry too).
 fn structured_lqr(nx: usize, seed: u64, sparse_b: bool) -> ocp_core::ShootingProblem {
+    lqr_with_zero_columns(nx, seed, sparse_b, false)
+}
+
+/// [`structured_lqr`]; with `decoupled`, the controls of the zero columns of `B` also get their
+/// own rows and columns of `R` (no cross terms): they drop out of the Riccati step.
+fn lqr_with_zero_columns(nx: usize, seed: u64, sparse_b: bool, decoupled: bool) -> ocp_core::ShootingProblem {
     use ocp_core::{ActionModel, DMatrix, ShootingProblem};
     use rand::Rng;
     use std::sync::Arc;
@@ -92,7 +98,13 @@ fn structured_lqr(nx: usize, seed: u64, sparse_b: bool) -> ocp_core::ShootingPro
     let g = DMatrix::from_fn(nx, nx, |_, _| r.random_range(-1.0..1.0));
     let q = DMatrix::identity(nx, nx) + g.transpose() * &g / nx as f64;
     let h = DMatrix::from_fn(nu, nu, |_, _| r.random_range(-1.0..1.0));
-    let rr = DMatrix::identity(nu, nu) + h.transpose() * &h / nu as f64;
+    let mut rr = DMatrix::identity(nu, nu) + h.transpose() * &h / nu as f64;
+    for j in (0..nu).filter(|&j| decoupled && b.column(j).iter().all(|&x| x == 0.0)) {
+        for i in (0..nu).filter(|&i| i != j) {
+            rr[(i, j)] = 0.0;
+            rr[(j, i)] = 0.0;
+        }
+    }
     let m = ocp_models::LqrModel::new(
         a,
         b,
@@ -121,6 +133,33 @@ fn sparse_jacobians_give_the_kkt_solution_too() {
                 s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
                 let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
                 assert!(dx < 1e-9 && du < 1e-9, "{kind:?} nx {nx} sparse_b {sparse_b}: xs {dx:e}, us {du:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn decoupled_controls_give_the_kkt_solution() {
+    // half of the controls enter neither the dynamics nor a cross term of the cost (the swing-foot
+    // forces of a trot): from 16 states the pass removes them (20 and 21 states then take the
+    // constant-size copies for 6 controls), below it keeps them
+    for nx in [12, 16, 20, 21] {
+        for seed in [4, 5] {
+            let pb = || lqr_with_zero_columns(nx, seed, false, true);
+            let (xs0, us0) = random_guess(&pb(), 60 + seed);
+            let mut kkt = KktSolver::new(pb());
+            kkt.solve(&xs0, &us0, 1, false, None).unwrap();
+            for kind in [SolverKind::Ddp, SolverKind::Fddp] {
+                let mut s = DdpSolver::new(kind, pb());
+                s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
+                let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
+                assert!(dx < 1e-9 && du < 1e-9, "{kind:?} nx {nx}: xs {dx:e}, us {du:e}");
+                // the decoupled controls (columns 3..6 and 9..12 of B are zero) get no feedback
+                for k in s.feedback_gains() {
+                    for j in (3..6).chain(9..12) {
+                        assert!(k.row(j).iter().all(|&g| g == 0.0), "{kind:?} nx {nx}: K row {j}");
+                    }
+                }
             }
         }
     }

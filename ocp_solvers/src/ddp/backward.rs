@@ -1,5 +1,6 @@
 //! The Riccati backward pass (Gauss–Newton DDP), with the box-QP gains of the box variants.
 
+use super::decoupled::{scatter_gains, split_controls};
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
 use crate::kernels::{
@@ -13,37 +14,66 @@ use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
 /// the linear and non-linear OCPs, the benchmark LQR).
 const FAST: usize = 12;
 
+/// The coupled controls of a trot node (two stance feet of [`FAST`] controls): fast paths of
+/// their own after the decoupled swing-foot forces are removed.
+const HALF: usize = 6;
+
+/// Smallest state size at which the backward pass removes decoupled controls: the work saved
+/// (the gains' panels and `Vxx`, `∝ ndx²` per removed control) must beat gathering the blocks and
+/// scattering the gains (`∝ ndx·nu`). Measured on the quadruped's trot nodes (same-run A/B, 3000
+/// iterations): at 12 states −3 % (linear) and +3.5 % (non-linear), at 20 and 21 −4 % and −8 %.
+const MIN_REDUCED_STATES: usize = 16;
+
 /// State sizes of the force nodes with footholds (20) and with footholds and Δt (21), `nu = 12`:
 /// constant-size copies of the kernels, each [`hardware_copies`] function of its own.
 const WIDE: [usize; 2] = [20, 21];
 
-/// For each state size of [`WIDE`], a copy `$copy::<N>` of a kernel with the constant `N`, compiled
-/// with AVX2 + FMA on [`Fused`] registers and marked `#[inline(never)]`: inlined into the
+/// For each node shape `(N, M)` of [`COPIES`] (and each state size `N` of [`WIDE`] for the gap
+/// terms), a copy `$copy::<N, M>` of a kernel with the constants `N` states and `M` controls,
+/// compiled with AVX2 + FMA on [`Fused`] registers and marked `#[inline(never)]`: inlined into the
 /// dispatcher with the other sizes, the large kernels (`Q` products, gains) took the optimiser
 /// minutes per copy over the one giant function (the small ones get inlined anyway, harmlessly).
 ///
 /// # Safety
 /// The copies may only run where AVX2 and FMA are available (inside a [`dispatch`]ed `Fused` path).
 macro_rules! hardware_copies {
-    ($copy:ident, fn($($arg:ident: $ty:ty),*) -> $ret:ty, |$n:ident| $body:expr) => {
+    ($copy:ident, fn($($arg:ident: $ty:ty),*) -> $ret:ty, |$n:ident, $m:ident| $body:expr) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         #[inline(never)]
-        unsafe fn $copy<const N: usize>($($arg: $ty),*) -> $ret {
+        unsafe fn $copy<const N: usize, const M: usize>($($arg: $ty),*) -> $ret {
             type A = crate::kernels::Fused;
-            let $n = N;
+            let ($n, $m) = (N, M);
             $body
         }
     };
 }
 
-/// Runs the [`hardware_copies`] copy `$copy` for the state size `$ndx` when it is one of [`WIDE`],
-/// `nu = 12` (when given: the gap terms have no control size) and `$A` holds hardware registers
-/// (returning its result from the caller).
+/// Node shapes `(ndx, nu)` with [`hardware_copies`]: the force nodes with footholds (and Δt), and
+/// their coupled controls in a trot (two stance feet, see [`super::decoupled`]).
+const COPIES: [(usize, usize); 4] = [(WIDE[0], FAST), (WIDE[1], FAST), (WIDE[0], HALF), (WIDE[1], HALF)];
+
+/// Runs the [`hardware_copies`] copy `$copy` for the node shape `($ndx, $nu)` when it is one of
+/// [`COPIES`] (or for the state size `$ndx` when it is one of [`WIDE`], without a control count:
+/// the gap terms have none) and `$A` holds hardware registers (returning its result from the
+/// caller).
 macro_rules! run_wide_copy {
     ($A:ty, $ndx:expr, $nu:expr, $copy:ident($($arg:expr),*)) => {
-        if $nu == 12 {
-            run_wide_copy!($A, $ndx, $copy($($arg),*));
+        #[cfg(target_arch = "x86_64")]
+        if <$A>::HARDWARE {
+            // SAFETY: `$A` is `Fused`, whose kernels only run once AVX2 and FMA were detected
+            unsafe {
+                let shape = ($ndx, $nu);
+                if shape == COPIES[0] {
+                    return $copy::<{ COPIES[0].0 }, { COPIES[0].1 }>($($arg),*);
+                } else if shape == COPIES[1] {
+                    return $copy::<{ COPIES[1].0 }, { COPIES[1].1 }>($($arg),*);
+                } else if shape == COPIES[2] {
+                    return $copy::<{ COPIES[2].0 }, { COPIES[2].1 }>($($arg),*);
+                } else if shape == COPIES[3] {
+                    return $copy::<{ COPIES[3].0 }, { COPIES[3].1 }>($($arg),*);
+                }
+            }
         }
     };
     ($A:ty, $ndx:expr, $copy:ident($($arg:expr),*)) => {
@@ -51,7 +81,7 @@ macro_rules! run_wide_copy {
         if <$A>::HARDWARE && WIDE.contains(&$ndx) {
             // SAFETY: `$A` is `Fused`, whose kernels only run once AVX2 and FMA were detected
             return unsafe {
-                if $ndx == WIDE[0] { $copy::<{ WIDE[0] }>($($arg),*) } else { $copy::<{ WIDE[1] }>($($arg),*) }
+                if $ndx == WIDE[0] { $copy::<{ WIDE[0] }, 0>($($arg),*) } else { $copy::<{ WIDE[1] }, 0>($($arg),*) }
             };
         }
     };
@@ -114,46 +144,97 @@ fn finite(v: &[f64]) -> bool {
     finite2(v, &[])
 }
 
+/// The derivative blocks of a node read by its Riccati step, column-major: the node's own data,
+/// or its coupled controls only (gathered by [`super::decoupled::DecoupledControls`]).
+#[derive(Clone, Copy)]
+pub(crate) struct NodeBlocks<'a> {
+    pub fx: &'a [f64],
+    pub fu: &'a [f64],
+    pub lx: &'a [f64],
+    pub lu: &'a [f64],
+    pub lxx: &'a [f64],
+    pub lxu: &'a [f64],
+    pub luu: &'a [f64],
+}
+
+impl<'a> NodeBlocks<'a> {
+    /// The blocks of a node's data.
+    pub fn of(d: &'a ActionData) -> Self {
+        Self {
+            fx: d.fx.as_slice(),
+            fu: d.fu.as_slice(),
+            lx: d.lx.as_slice(),
+            lu: d.lu.as_slice(),
+            lxx: d.lxx.as_slice(),
+            lxu: d.lxu.as_slice(),
+            luu: d.luu.as_slice(),
+        }
+    }
+}
+
+/// Where the sparsity masks of `Fu` come from in [`q_function`].
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum FuMasks {
+    /// Found by `q_function` (when the state size allows masks).
+    Compute,
+    /// Already in `masks[ndx..ndx + nu]`.
+    Given,
+    /// Given, for the coupled controls of a node with decoupled ones: the products take the
+    /// sparse form, as they would over the whole node (whose `Fu` has zero columns).
+    Reduced,
+}
+
 /// `W = V'xx·[Fx Fu]`, `Q = L + [Fx Fu]ᵀW` (lower triangles of `Qxx`, `Quu` and the full `Qxu`
-/// block) and `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀV'x`.
+/// block, leading dimension `ndx + nu`) and `[Qx; Qu] = [Lx; Lu] + [Fx Fu]ᵀV'x`.
 #[inline(always)]
-fn q_function_generic<A: Arith>(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) {
+fn q_function_generic<A: Arith>(
+    nw: &mut NodeWork,
+    d: &NodeBlocks,
+    fu_masks: FuMasks,
+    vx1: &DVector<f64>,
+    vxx1: &DMatrix<f64>,
+) {
+    let (ndx, nu) = (d.lx.len(), d.lu.len());
     // the sizes of the quadruped's OCPs: constant sizes through the inlined kernels
-    run_wide_copy!(A, d.lx.len(), nw.nu, q_function_wide(nw, d, vx1, vxx1));
-    if d.lx.len() == FAST && nw.nu == FAST {
-        q_function_sized::<A>(nw, d, vx1, vxx1, FAST, FAST);
+    run_wide_copy!(A, ndx, nu, q_function_wide(nw, d, fu_masks, vx1, vxx1));
+    if ndx == FAST && nu == FAST {
+        q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, FAST, FAST);
     } else {
-        q_function_sized::<A>(nw, d, vx1, vxx1, d.lx.len(), nw.nu);
+        q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, ndx, nu);
     }
 }
 
 hardware_copies!(
     q_function_wide,
-    fn(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),
-    |n| q_function_sized::<A>(nw, d, vx1, vxx1, n, 12)
+    fn(nw: &mut NodeWork, d: &NodeBlocks, fu_masks: FuMasks, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),
+    |n, m| q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, n, m)
 );
 
-/// [`q_function_generic`] with `ndx = d.lx.len()` and `nu = nw.nu` passed in (constants in the
-/// fast path; every slice is length-checked by the kernels).
+/// [`q_function_generic`] with `ndx = d.lx.len()` and `nu = d.lu.len()` passed in (constants in
+/// the fast path; every slice is length-checked by the kernels).
 #[inline(always)]
 fn q_function_sized<A: Arith>(
     nw: &mut NodeWork,
-    d: &ActionData,
+    d: &NodeBlocks,
+    fu_masks: FuMasks,
     vx1: &DVector<f64>,
     vxx1: &DMatrix<f64>,
     ndx: usize,
     nu: usize,
 ) {
-    debug_assert!(ndx == d.lx.len() && nu == nw.nu);
+    debug_assert!(ndx == d.lx.len() && nu == d.lu.len());
     let nz = ndx + nu;
-    let (fx, fu) = (d.fx.as_slice(), d.fu.as_slice());
+    let (fx, fu) = (d.fx, d.fu);
     // the exact zeros of the Jacobians, found afresh at each pass (a node's structure may change
     // with its model): sparse products when they pay (not below 8 states, where the dense
     // products cost about as much as finding the zeros)
     if (8..=MAX_SPARSE_ROWS).contains(&ndx) {
         let masks = &mut nw.masks;
         let nnx = column_masks::<A>(fx, ndx, ndx, masks);
-        let nnu = column_masks::<A>(fu, ndx, nu, &mut masks[ndx..]);
+        let nnu = match fu_masks {
+            FuMasks::Compute => column_masks::<A>(fu, ndx, nu, &mut masks[ndx..]),
+            _ => masks[ndx..nz].iter().map(|m| m.count_ones() as usize).sum(),
+        };
         let form = |nnz: usize, cols: usize, masks: &[u64]| {
             if SPARSE_DENSITY * nnz <= ndx * cols {
                 Form::Sparse
@@ -163,7 +244,10 @@ fn q_function_sized<A: Arith>(
                 Form::Dense
             }
         };
-        let (fx_form, fu_form) = (form(nnx, ndx, &masks[..ndx]), form(nnu, nu, &masks[ndx..nz]));
+        let (fx_form, mut fu_form) = (form(nnx, ndx, &masks[..ndx]), form(nnu, nu, &masks[ndx..nz]));
+        if fu_masks == FuMasks::Reduced && fu_form == Form::Dense {
+            fu_form = Form::Runs;
+        }
         if fx_form != Form::Dense || fu_form != Form::Dense {
             q_function_sparse::<A>(nw, d, vx1, vxx1, ndx, nu, fx_form, fu_form);
             return;
@@ -176,14 +260,14 @@ fn q_function_sized<A: Arith>(
 #[inline(always)]
 fn q_function_dense<A: Arith>(
     nw: &mut NodeWork,
-    d: &ActionData,
+    d: &NodeBlocks,
     vx1: &DVector<f64>,
     vxx1: &DMatrix<f64>,
     ndx: usize,
     nu: usize,
 ) {
     let nz = ndx + nu;
-    let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
+    let (fx, fu, v) = (d.fx, d.fu, vxx1.as_slice());
     let w = nw.w.as_mut_slice();
     let (wx, wu) = w.split_at_mut(ndx * ndx);
     // [Fx Fu]ᵀ, so that Q = L + [Fx Fu]ᵀ W runs in column (axpy) form
@@ -194,27 +278,14 @@ fn q_function_dense<A: Arith>(
     let q = nw.q.as_mut_slice();
     // control columns first: the gains only need them (and Qu)
     gemm::<A>(wu, ndx, Init::Zero, v, ndx, fu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu.as_slice(), ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(
-        &mut q[ndx * nz + ndx..],
-        nz,
-        Init::From(d.luu.as_slice(), nu),
-        &ft[ndx..],
-        nz,
-        wu,
-        ndx,
-        nu,
-        ndx,
-        nu,
-        1.0,
-        true,
-    );
-    let qv = nw.qv.as_mut_slice();
-    qv[..ndx].copy_from_slice(d.lx.as_slice());
-    qv[ndx..].copy_from_slice(d.lu.as_slice());
+    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu, ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(&mut q[ndx * nz + ndx..], nz, Init::From(d.luu, nu), &ft[ndx..], nz, wu, ndx, nu, ndx, nu, 1.0, true);
+    let qv = &mut nw.qv.as_mut_slice()[..nz];
+    qv[..ndx].copy_from_slice(d.lx);
+    qv[ndx..].copy_from_slice(d.lu);
     gemm::<A>(qv, nz, Init::Acc, ft, nz, vx1.as_slice(), ndx, nz, ndx, 1, 1.0, false);
     gemm::<A>(wx, ndx, Init::Zero, v, ndx, fx, ndx, ndx, ndx, ndx, 1.0, false);
-    gemm::<A>(q, nz, Init::From(d.lxx.as_slice(), ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
+    gemm::<A>(q, nz, Init::From(d.lxx, ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
 }
 /// A Jacobian at most `1/SPARSE_DENSITY` nonzero takes the entry-by-entry products.
 const SPARSE_DENSITY: usize = 4;
@@ -239,7 +310,7 @@ enum Form {
 #[inline(always)]
 fn q_function_sparse<A: Arith>(
     nw: &mut NodeWork,
-    d: &ActionData,
+    d: &NodeBlocks,
     vx1: &DVector<f64>,
     vxx1: &DMatrix<f64>,
     ndx: usize,
@@ -248,7 +319,7 @@ fn q_function_sparse<A: Arith>(
     fu_form: Form,
 ) {
     let nz = ndx + nu;
-    let (fx, fu, v) = (d.fx.as_slice(), d.fu.as_slice(), vxx1.as_slice());
+    let (fx, fu, v) = (d.fx, d.fu, vxx1.as_slice());
     let (mx, mu) = nw.masks.split_at(ndx);
     // (no function pointer: it would not inherit the caller's target features)
     macro_rules! product {
@@ -262,34 +333,34 @@ fn q_function_sparse<A: Arith>(
     let wt = nw.fxfut.as_mut_slice();
     transpose::<A>(wt, nz, w, ndx, ndx, nz);
     let (wt, q) = (nw.fxfut.as_slice(), nw.q.as_mut_slice());
-    product!(fx_form; q, nz, Init::From(d.lxx.as_slice(), ndx), wt, nz, fx, ndx, mx, ndx, ndx, ndx, true);
+    product!(fx_form; q, nz, Init::From(d.lxx, ndx), wt, nz, fx, ndx, mx, ndx, ndx, ndx, true);
     let qu = &mut q[ndx * nz..];
-    product!(fu_form; qu, nz, Init::From(d.lxu.as_slice(), ndx), wt, nz, fu, ndx, mu, ndx, ndx, nu, false);
+    product!(fu_form; qu, nz, Init::From(d.lxu, ndx), wt, nz, fu, ndx, mu, ndx, ndx, nu, false);
     let (quu, wtu) = (&mut qu[ndx..], &wt[ndx..]);
-    product!(fu_form; quu, nz, Init::From(d.luu.as_slice(), nu), wtu, nz, fu, ndx, mu, nu, ndx, nu, true);
-    let (qx, qu) = nw.qv.as_mut_slice().split_at_mut(ndx);
-    gemv_t_sparse::<A>(qx, d.lx.as_slice(), fx, ndx, mx, vx1.as_slice());
-    gemv_t_sparse::<A>(qu, d.lu.as_slice(), fu, ndx, mu, vx1.as_slice());
+    product!(fu_form; quu, nz, Init::From(d.luu, nu), wtu, nz, fu, ndx, mu, nu, ndx, nu, true);
+    let (qx, qu) = nw.qv.as_mut_slice()[..nz].split_at_mut(ndx);
+    gemv_t_sparse::<A>(qx, d.lx, fx, ndx, mx, vx1.as_slice());
+    gemv_t_sparse::<A>(qu, d.lu, fu, ndx, mu, vx1.as_slice());
 }
 
 dispatch!(
     q_function,
-    fn(nw: &mut NodeWork, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),
+    fn(nw: &mut NodeWork, d: &NodeBlocks, fu_masks: FuMasks, vx1: &DVector<f64>, vxx1: &DMatrix<f64>) -> (),
     q_function_generic
 );
 
 /// Register-panel gains for `nu` padded to `C`: `LDLᵀ` of the padded `Quu + shift·I`, then
-/// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed.
+/// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed
+/// (`K` is `nu × ndx`, column-major).
 #[inline(always)]
 fn panel_gains<A: Arith, const C: usize>(
     nw: &mut NodeWork,
     shift: f64,
-    kfb: &mut DMatrix<f64>,
-    kff: &mut DVector<f64>,
+    kfb: &mut [f64],
+    kff: &mut [f64],
     ndx: usize,
+    nu: usize,
 ) -> bool {
-    let nu = nw.nu;
-    debug_assert_eq!(ndx, nw.q.nrows() - nu);
     let nz = ndx + nu;
     let q = nw.q.as_slice();
     let l = &mut nw.llt.as_mut_slice()[..C * C];
@@ -320,14 +391,14 @@ fn panel_gains<A: Arith, const C: usize>(
         return false;
     }
     let l = &nw.llt.as_slice()[..C * C];
-    let (kfb, kff) = (kfb.as_mut_slice(), kff.as_mut_slice());
+    let kff = &mut kff[..nu];
     assert!(q.len() >= nz * nz && kfb.len() >= nu * ndx);
     // with ndx a multiple of 4, `k` would be a padded panel of its own (a quarter of its lanes
     // used): solve it on scalars instead, first (a long serial chain of few instructions, which
     // the panels of K overlap)
     let m = if ndx.is_multiple_of(4) {
         let mut y = [0.0; C];
-        y[..nu].copy_from_slice(&nw.qv.as_slice()[ndx..]);
+        y[..nu].copy_from_slice(&nw.qv.as_slice()[ndx..nz]);
         solve_scalar::<A, C>(&mut y, l);
         kff.copy_from_slice(&y[..nu]);
         ndx
@@ -410,10 +481,10 @@ fn panel_gains<A: Arith, const C: usize>(
     true
 }
 
-/// Column-kernel gains for large `nu`: Cholesky of `Quu + shift·I` and `[K k]ᵀ` by
-/// `solve_right_llt`.
+/// Column-kernel gains for large `nu` (the node's own, never a reduced one): Cholesky of
+/// `Quu + shift·I` and `[K k]ᵀ` by `solve_right_llt`.
 #[inline(always)]
-fn column_gains<A: Arith>(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool {
+fn column_gains<A: Arith>(nw: &mut NodeWork, shift: f64, kfb: &mut [f64], kff: &mut [f64]) -> bool {
     let (nu, ndx) = (nw.nu, nw.q.nrows() - nw.nu);
     for j in 0..nu {
         for i in j..nu {
@@ -433,82 +504,86 @@ fn column_gains<A: Arith>(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>,
     solve_right_llt::<A>(nw.rt.as_mut_slice(), nw.quu.as_slice(), m, nu);
     for i in 0..nu {
         for j in 0..ndx {
-            kfb[(i, j)] = nw.rt[(j, i)];
+            kfb[j * nu + i] = nw.rt[(j, i)];
         }
         kff[i] = nw.rt[(ndx, i)];
     }
     true
 }
 
-/// Unconstrained gains: Cholesky of `Quu + shift·I`, then `[K k]ᵀ = [Qxu; Quᵀ] Quu⁻¹` into
-/// `kfb`/`kff`. Returns false when `Quu + shift·I` is not positive definite.
+/// Unconstrained gains of the `Q` formed over `ndx` states and `nu` controls: `LDLᵀ` of
+/// `Quu + shift·I`, then `[K k]ᵀ = [Qxu; Quᵀ] Quu⁻¹` into `kfb` (`nu × ndx`) and `kff`.
+/// Returns false when `Quu + shift·I` is not positive definite.
 #[inline(always)]
 fn unconstrained_gains_generic<A: Arith>(
     nw: &mut NodeWork,
+    ndx: usize,
+    nu: usize,
     shift: f64,
-    kfb: &mut DMatrix<f64>,
-    kff: &mut DVector<f64>,
+    kfb: &mut [f64],
+    kff: &mut [f64],
 ) -> bool {
-    let ndx = nw.q.nrows() - nw.nu;
-    match nw.nu.div_ceil(4) * 4 {
-        _ if nw.nu > MAX_REGISTER_NU => column_gains::<A>(nw, shift, kfb, kff),
+    match nu.div_ceil(4) * 4 {
+        _ if nu > MAX_REGISTER_NU => column_gains::<A>(nw, shift, kfb, kff),
         0 => true,
-        4 => panel_gains::<A, 4>(nw, shift, kfb, kff, ndx),
-        8 => panel_gains::<A, 8>(nw, shift, kfb, kff, ndx),
         // the fast paths: constant sizes
-        12 if nw.nu == FAST && ndx == FAST => panel_gains::<A, 12>(nw, shift, kfb, kff, FAST),
-        12 if nw.nu == FAST && WIDE.contains(&ndx) => {
-            run_wide_copy!(A, ndx, nw.nu, panel_gains_wide(nw, shift, kfb, kff));
-            panel_gains::<A, 12>(nw, shift, kfb, kff, ndx)
+        12 if nu == FAST && ndx == FAST => panel_gains::<A, 12>(nw, shift, kfb, kff, FAST, FAST),
+        8 | 12 if COPIES.contains(&(ndx, nu)) => {
+            run_wide_copy!(A, ndx, nu, panel_gains_wide(nw, shift, kfb, kff));
+            if nu == HALF {
+                panel_gains::<A, 8>(nw, shift, kfb, kff, ndx, nu)
+            } else {
+                panel_gains::<A, 12>(nw, shift, kfb, kff, ndx, nu)
+            }
         }
-        12 => panel_gains::<A, 12>(nw, shift, kfb, kff, ndx),
-        16 => panel_gains::<A, 16>(nw, shift, kfb, kff, ndx),
-        20 => panel_gains::<A, 20>(nw, shift, kfb, kff, ndx),
-        _ => panel_gains::<A, 24>(nw, shift, kfb, kff, ndx),
+        4 => panel_gains::<A, 4>(nw, shift, kfb, kff, ndx, nu),
+        8 => panel_gains::<A, 8>(nw, shift, kfb, kff, ndx, nu),
+        12 => panel_gains::<A, 12>(nw, shift, kfb, kff, ndx, nu),
+        16 => panel_gains::<A, 16>(nw, shift, kfb, kff, ndx, nu),
+        20 => panel_gains::<A, 20>(nw, shift, kfb, kff, ndx, nu),
+        _ => panel_gains::<A, 24>(nw, shift, kfb, kff, ndx, nu),
     }
 }
 hardware_copies!(
     panel_gains_wide,
-    fn(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool,
-    |n| panel_gains::<A, 12>(nw, shift, kfb, kff, n)
+    fn(nw: &mut NodeWork, shift: f64, kfb: &mut [f64], kff: &mut [f64]) -> bool,
+    |n, m| if m == HALF {
+        panel_gains::<A, 8>(nw, shift, kfb, kff, n, m)
+    } else {
+        panel_gains::<A, 12>(nw, shift, kfb, kff, n, m)
+    }
 );
 dispatch!(
     unconstrained_gains,
-    fn(nw: &mut NodeWork, shift: f64, kfb: &mut DMatrix<f64>, kff: &mut DVector<f64>) -> bool,
+    fn(nw: &mut NodeWork, ndx: usize, nu: usize, shift: f64, kfb: &mut [f64], kff: &mut [f64]) -> bool,
     unconstrained_gains_generic
 );
 
-/// `Vxx = Qxx − Qxu·K` (lower triangle, mirrored) `+ preg·I`.
+/// `Vxx = Qxx − Qxu·K` (lower triangle, mirrored) `+ preg·I` for the `Q` formed over `nu`
+/// controls (`K`: `nu × ndx`).
 #[inline(always)]
-fn value_hessian_generic<A: Arith>(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) {
-    run_wide_copy!(A, vxx.nrows(), nw.nu, value_hessian_wide(nw, vxx, kfb, preg));
-    if vxx.nrows() == FAST && nw.nu == FAST {
+fn value_hessian_generic<A: Arith>(nw: &NodeWork, nu: usize, vxx: &mut DMatrix<f64>, kfb: &[f64], preg: f64) {
+    run_wide_copy!(A, vxx.nrows(), nu, value_hessian_wide(nw, vxx, kfb, preg));
+    if vxx.nrows() == FAST && nu == FAST {
         value_hessian_sized::<A>(nw, vxx, kfb, preg, FAST, FAST);
     } else {
-        value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nw.nu);
+        value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nu);
     }
 }
 
 hardware_copies!(
     value_hessian_wide,
-    fn(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) -> (),
-    |n| value_hessian_sized::<A>(nw, vxx, kfb, preg, n, 12)
+    fn(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &[f64], preg: f64) -> (),
+    |n, m| value_hessian_sized::<A>(nw, vxx, kfb, preg, n, m)
 );
 
 /// [`value_hessian_generic`] with the sizes passed in (constants in the fast path).
 #[inline(always)]
-fn value_hessian_sized<A: Arith>(
-    nw: &NodeWork,
-    vxx: &mut DMatrix<f64>,
-    kfb: &DMatrix<f64>,
-    preg: f64,
-    ndx: usize,
-    nu: usize,
-) {
+fn value_hessian_sized<A: Arith>(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &[f64], preg: f64, ndx: usize, nu: usize) {
     let nz = ndx + nu;
     let q = nw.q.as_slice();
     let v = vxx.as_mut_slice();
-    gemm::<A>(v, ndx, Init::From(q, nz), &q[ndx * nz..], nz, kfb.as_slice(), nu, ndx, nu, ndx, -1.0, true);
+    gemm::<A>(v, ndx, Init::From(q, nz), &q[ndx * nz..], nz, kfb, nu, ndx, nu, ndx, -1.0, true);
     symmetrize_lower::<A>(v, ndx);
     for i in 0..ndx {
         v[i * ndx + i] += preg;
@@ -516,53 +591,34 @@ fn value_hessian_sized<A: Arith>(
 }
 dispatch!(
     value_hessian,
-    fn(nw: &NodeWork, vxx: &mut DMatrix<f64>, kfb: &DMatrix<f64>, preg: f64) -> (),
+    fn(nw: &NodeWork, nu: usize, vxx: &mut DMatrix<f64>, kfb: &[f64], preg: f64) -> (),
     value_hessian_generic
 );
 
-/// `Vx = Qx − Qxu·k`; returns `Qu·k`.
+/// `Vx = Qx − Qxu·k` for the `Q` formed over `nu = kff.len()` controls; returns `Qu·k`.
 #[inline(always)]
-fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64 {
-    run_wide_copy!(A, vx.len(), nw.nu, value_gradient_wide(nw, vx, kff));
-    if vx.len() == FAST && nw.nu == FAST {
+fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64]) -> f64 {
+    run_wide_copy!(A, vx.len(), kff.len(), value_gradient_wide(nw, vx, kff));
+    if vx.len() == FAST && kff.len() == FAST {
         value_gradient_sized::<A>(nw, vx, kff, FAST, FAST)
     } else {
-        value_gradient_sized::<A>(nw, vx, kff, vx.len(), nw.nu)
+        value_gradient_sized::<A>(nw, vx, kff, vx.len(), kff.len())
     }
 }
 
-hardware_copies!(value_gradient_wide, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64, |n| {
-    value_gradient_sized::<A>(nw, vx, kff, n, 12)
+hardware_copies!(value_gradient_wide, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64]) -> f64, |n, m| {
+    value_gradient_sized::<A>(nw, vx, kff, n, m)
 });
 
 /// [`value_gradient_generic`] with the sizes passed in (constants in the fast path).
 #[inline(always)]
-fn value_gradient_sized<A: Arith>(
-    nw: &NodeWork,
-    vx: &mut DVector<f64>,
-    kff: &DVector<f64>,
-    ndx: usize,
-    nu: usize,
-) -> f64 {
+fn value_gradient_sized<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64], ndx: usize, nu: usize) -> f64 {
     let nz = ndx + nu;
     let (q, qv) = (nw.q.as_slice(), nw.qv.as_slice());
-    gemm::<A>(
-        vx.as_mut_slice(),
-        ndx,
-        Init::From(qv, nz),
-        &q[ndx * nz..],
-        nz,
-        kff.as_slice(),
-        nu,
-        ndx,
-        nu,
-        1,
-        -1.0,
-        false,
-    );
-    qv[ndx..].iter().zip(kff.as_slice()).fold(0.0, |s, (a, b)| A::madd(*a, *b, s))
+    gemm::<A>(vx.as_mut_slice(), ndx, Init::From(qv, nz), &q[ndx * nz..], nz, kff, nu, ndx, nu, 1, -1.0, false);
+    qv[ndx..nz].iter().zip(kff).fold(0.0, |s, (a, b)| A::madd(*a, *b, s))
 }
-dispatch!(value_gradient, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &DVector<f64>) -> f64, value_gradient_generic);
+dispatch!(value_gradient, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64]) -> f64, value_gradient_generic);
 
 /// The gap terms of a node: `dx = Vxx·f`, `Vx += dx`; returns `(Vx·f, fᵀVxx f)` (with the updated
 /// `Vx`).
@@ -584,7 +640,7 @@ fn gap_terms_generic<A: Arith>(
 hardware_copies!(
     gap_terms_wide,
     fn(vx: &mut DVector<f64>, vxx: &DMatrix<f64>, f: &DVector<f64>, dx: &mut DVector<f64>) -> (f64, f64),
-    |n| gap_terms_sized::<A>(vx, vxx, f, dx, n)
+    |n, _m| gap_terms_sized::<A>(vx, vxx, f, dx, n)
 );
 
 /// [`gap_terms_generic`] with the size passed in (a constant in the fast path).
@@ -675,12 +731,12 @@ fn box_gains(
 /// reduction far beyond the scale of `Qxx` means `Quu` is nearly singular (huge gains) and would
 /// poison every node upstream; a `Qxx` that is itself negative (a non-convex state cost, e.g. a
 /// hinge penalty) is left alone, since shifting `Quu` cannot change it.
-fn convex_enough(nw: &NodeWork, vxx: &DMatrix<f64>, preg: f64) -> bool {
+fn convex_enough(nw: &NodeWork, nu: usize, vxx: &DMatrix<f64>, preg: f64) -> bool {
     let ndx = vxx.nrows();
-    let nz = nw.q.nrows();
+    let nz = ndx + nu;
     // the diagonals of Qxx (the leading block of the nz × nz `q`) and of Vxx
     let (q, v) = (nw.q.as_slice(), vxx.as_slice());
-    assert!(ndx <= nz && q.len() == nz * nz && v.len() == ndx * ndx);
+    assert!(q.len() >= nz * nz && v.len() == ndx * ndx);
     // SAFETY: i·(nz + 1) < nz² and i·(ndx + 1) < ndx² for i < ndx ≤ nz (lengths asserted)
     let qd = |i: usize| unsafe { *q.get_unchecked(i * (nz + 1)) };
     let vd = |i: usize| unsafe { *v.get_unchecked(i * (ndx + 1)) };
@@ -703,7 +759,7 @@ impl DdpSolver {
         let preg = self.preg;
         let feasible = self.is_feasible;
         let Self { problem, w, options, .. } = self;
-        let Workspace { vx, vxx, fs, nodes, kfb, kff, us, boxqp, ndx, dx, .. } = w;
+        let Workspace { vx, vxx, fs, nodes, kfb, kff, us, boxqp, ndx, dx, decoupled, .. } = w;
         let ndx = *ndx;
         let t_end = problem.horizon();
         let mut imp = Improvement::default();
@@ -730,21 +786,40 @@ impl DdpSolver {
             let (vxx_t, vxx1) = (&mut vxxnow[t], &vxxnext[0]);
             let nw = &mut nodes[t];
             let nu = nw.nu;
-            q_function(nw, problem.running_data(t), vx1, vxx1);
-            if !finite(nw.qv.as_slice()) {
+            let d = problem.running_data(t);
+            let bounds = if boxed { problem.running_model(t).control_bounds().filter(|b| b.is_active()) } else { None };
+            // the controls that drop out of the step (swing-foot forces): Q, the gains and Vxx
+            // over the coupled ones only (unconstrained nodes whose state size allows masks)
+            let split =
+                bounds.is_none() && nu <= MAX_REGISTER_NU && (MIN_REDUCED_STATES..=MAX_SPARSE_ROWS).contains(&ndx);
+            let reduced = split && split_controls(decoupled, &mut nw.masks, d);
+            let (blocks, fu_masks) = match (reduced, split) {
+                (true, _) => (decoupled.blocks(d), FuMasks::Reduced),
+                // the masks of Fu were found by the split
+                (false, true) => (NodeBlocks::of(d), FuMasks::Given),
+                (false, false) => (NodeBlocks::of(d), FuMasks::Compute),
+            };
+            // the control count of the step: the coupled ones, or all
+            let nq = blocks.lu.len();
+            q_function(nw, &blocks, fu_masks, vx1, vxx1);
+            if !finite(&nw.qv.as_slice()[..ndx + nq]) {
                 return Err(BackwardFailure::NonFinite(t));
             }
-            let bounds = if boxed { problem.running_model(t).control_bounds().filter(|b| b.is_active()) } else { None };
             let mut shift = preg;
             let mut local = 0.0f64;
             loop {
                 let ok = match bounds {
                     Some(b) => box_gains(nw, boxqp, shift, &us[t], b, &mut kfb[t], &mut kff[t], options),
-                    None => unconstrained_gains(nw, shift, &mut kfb[t], &mut kff[t]),
+                    None if reduced => {
+                        let (kr, kfr) = (&mut decoupled.kfb[..nq * ndx], &mut decoupled.kff[..nq]);
+                        unconstrained_gains(nw, ndx, nq, shift, kr, kfr) && decoupled.pivots_positive(d, shift)
+                    }
+                    None => unconstrained_gains(nw, ndx, nu, shift, kfb[t].as_mut_slice(), kff[t].as_mut_slice()),
                 };
                 if ok {
-                    value_hessian(nw, vxx_t, &kfb[t], preg);
-                    if convex_enough(nw, vxx_t, preg) {
+                    let k = if reduced { &decoupled.kfb[..nq * ndx] } else { kfb[t].as_slice() };
+                    value_hessian(nw, nq, vxx_t, k, preg);
+                    if convex_enough(nw, nq, vxx_t, preg) {
                         break;
                     }
                 }
@@ -755,9 +830,15 @@ impl DdpSolver {
                 }
             }
             imp.max_shift = imp.max_shift.max(local);
-            let (kf, kk) = (&kfb[t], &kff[t]);
             // Vx = Qx − Qxu k + Kᵀ (H k − Qu)   (the last term vanishes without active bounds)
-            let qu_k = value_gradient(nw, vx_t, kk);
+            let qu_k = if reduced {
+                value_gradient(nw, vx_t, &decoupled.kff[..nq]);
+                let qu = &nw.qv.as_slice()[ndx..ndx + nq];
+                scatter_gains(decoupled, d, qu, shift, &mut kfb[t], &mut kff[t])
+            } else {
+                value_gradient(nw, vx_t, kff[t].as_slice())
+            };
+            let (kf, kk) = (&kfb[t], &kff[t]);
             let k_quu_k = if bounds.is_some() {
                 // quu holds the full shifted Hessian H in the box case
                 nw.tmp.gemv(1.0, &nw.quu, kk, 0.0);

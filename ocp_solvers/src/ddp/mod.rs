@@ -2,6 +2,7 @@
 //! forward pass (gap handling), the acceptance test and the gains (box QP).
 
 mod backward;
+mod decoupled;
 mod forward;
 mod workspace;
 

@@ -1,5 +1,6 @@
 //! Preallocated buffers of the DDP family, sized per node from the problem's shapes.
 
+use super::decoupled::DecoupledControls;
 use crate::box_qp::BoxQp;
 use ocp_core::{DMatrix, DVector, ShootingProblem};
 
@@ -77,6 +78,8 @@ pub(crate) struct Workspace {
     pub dx2: DVector<f64>,
     pub xtmp: DVector<f64>,
     pub boxqp: BoxQp,
+    /// The coupled controls of the node in the backward pass (sized for the largest node).
+    pub decoupled: DecoupledControls,
     /// Buffers of removed or reshaped nodes, reused when a node of that shape comes back (an MPC
     /// shifting a horizon of mixed node types reallocates nothing once every shape was seen).
     spare: Spare,
@@ -130,6 +133,7 @@ impl Workspace {
             dx2: DVector::zeros(0),
             xtmp: DVector::zeros(0),
             boxqp: BoxQp::new(0),
+            decoupled: DecoupledControls::new(0, 0),
             spare: Spare::default(),
         }
     }
@@ -212,6 +216,9 @@ impl Workspace {
         }
         if max_nu > self.boxqp.capacity() {
             self.boxqp = BoxQp::new(max_nu);
+        }
+        if max_nu > self.decoupled.capacity() {
+            self.decoupled = DecoupledControls::new(ndx, max_nu);
         }
         changed
     }
