@@ -196,12 +196,11 @@ fn q_function_generic<A: Arith>(
 ) {
     let (ndx, nu) = (d.lx.len(), d.lu.len());
     // the sizes of the quadruped's OCPs: constant sizes through the inlined kernels
-    run_wide_copy!(A, ndx, nu, q_function_wide(nw, d, fu_masks, vx1, vxx1));
     if ndx == FAST && nu == FAST {
-        q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, FAST, FAST);
-    } else {
-        q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, ndx, nu);
+        return q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, FAST, FAST);
     }
+    run_wide_copy!(A, ndx, nu, q_function_wide(nw, d, fu_masks, vx1, vxx1));
+    q_function_sized::<A>(nw, d, fu_masks, vx1, vxx1, ndx, nu);
 }
 
 hardware_copies!(
@@ -563,12 +562,11 @@ dispatch!(
 /// controls (`K`: `nu × ndx`).
 #[inline(always)]
 fn value_hessian_generic<A: Arith>(nw: &NodeWork, nu: usize, vxx: &mut DMatrix<f64>, kfb: &[f64], preg: f64) {
-    run_wide_copy!(A, vxx.nrows(), nu, value_hessian_wide(nw, vxx, kfb, preg));
     if vxx.nrows() == FAST && nu == FAST {
-        value_hessian_sized::<A>(nw, vxx, kfb, preg, FAST, FAST);
-    } else {
-        value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nu);
+        return value_hessian_sized::<A>(nw, vxx, kfb, preg, FAST, FAST);
     }
+    run_wide_copy!(A, vxx.nrows(), nu, value_hessian_wide(nw, vxx, kfb, preg));
+    value_hessian_sized::<A>(nw, vxx, kfb, preg, vxx.nrows(), nu);
 }
 
 hardware_copies!(
@@ -598,12 +596,11 @@ dispatch!(
 /// `Vx = Qx − Qxu·k` for the `Q` formed over `nu = kff.len()` controls; returns `Qu·k`.
 #[inline(always)]
 fn value_gradient_generic<A: Arith>(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64]) -> f64 {
-    run_wide_copy!(A, vx.len(), kff.len(), value_gradient_wide(nw, vx, kff));
     if vx.len() == FAST && kff.len() == FAST {
-        value_gradient_sized::<A>(nw, vx, kff, FAST, FAST)
-    } else {
-        value_gradient_sized::<A>(nw, vx, kff, vx.len(), kff.len())
+        return value_gradient_sized::<A>(nw, vx, kff, FAST, FAST);
     }
+    run_wide_copy!(A, vx.len(), kff.len(), value_gradient_wide(nw, vx, kff));
+    value_gradient_sized::<A>(nw, vx, kff, vx.len(), kff.len())
 }
 
 hardware_copies!(value_gradient_wide, fn(nw: &NodeWork, vx: &mut DVector<f64>, kff: &[f64]) -> f64, |n, m| {
