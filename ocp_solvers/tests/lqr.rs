@@ -120,20 +120,31 @@ fn lqr_with_zero_columns(nx: usize, seed: u64, sparse_b: bool, decoupled: bool) 
     ShootingProblem::new(random_dvec(&mut r, nx, 1.0), vec![m.clone(); t], m).unwrap()
 }
 
+/// One DDP and one FDDP iteration on `pb()` from a random guess (seed `guess`) equal the KKT
+/// step to 1e-9; returns both solvers for further checks.
+fn one_iteration_is_the_kkt_step(pb: impl Fn() -> ocp_core::ShootingProblem, guess: u64, what: &str) -> Vec<DdpSolver> {
+    let (xs0, us0) = random_guess(&pb(), guess);
+    let mut kkt = KktSolver::new(pb());
+    kkt.solve(&xs0, &us0, 1, false, None).unwrap();
+    [SolverKind::Ddp, SolverKind::Fddp]
+        .into_iter()
+        .map(|kind| {
+            let mut s = DdpSolver::new(kind, pb());
+            s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
+            let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
+            assert!(dx < 1e-9 && du < 1e-9, "{kind:?} {what}: xs {dx:e}, us {du:e}");
+            s
+        })
+        .collect()
+}
+
 #[test]
 fn sparse_jacobians_give_the_kkt_solution_too() {
     // 12, 20 and 21 states with 12 controls take the constant-size kernels, 16 the general ones
     for nx in [12, 16, 20, 21] {
         for (seed, sparse_b) in [(1, false), (2, true), (3, false)] {
-            let (xs0, us0) = random_guess(&structured_lqr(nx, seed, sparse_b), 50 + seed);
-            let mut kkt = KktSolver::new(structured_lqr(nx, seed, sparse_b));
-            kkt.solve(&xs0, &us0, 1, false, None).unwrap();
-            for kind in [SolverKind::Ddp, SolverKind::Fddp] {
-                let mut s = DdpSolver::new(kind, structured_lqr(nx, seed, sparse_b));
-                s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
-                let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
-                assert!(dx < 1e-9 && du < 1e-9, "{kind:?} nx {nx} sparse_b {sparse_b}: xs {dx:e}, us {du:e}");
-            }
+            let what = format!("nx {nx} sparse_b {sparse_b}");
+            one_iteration_is_the_kkt_step(|| structured_lqr(nx, seed, sparse_b), 50 + seed, &what);
         }
     }
 }
@@ -145,19 +156,12 @@ fn decoupled_controls_give_the_kkt_solution() {
     // constant-size copies for 6 controls), below it keeps them
     for nx in [12, 16, 20, 21] {
         for seed in [4, 5] {
-            let pb = || lqr_with_zero_columns(nx, seed, false, true);
-            let (xs0, us0) = random_guess(&pb(), 60 + seed);
-            let mut kkt = KktSolver::new(pb());
-            kkt.solve(&xs0, &us0, 1, false, None).unwrap();
-            for kind in [SolverKind::Ddp, SolverKind::Fddp] {
-                let mut s = DdpSolver::new(kind, pb());
-                s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
-                let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
-                assert!(dx < 1e-9 && du < 1e-9, "{kind:?} nx {nx}: xs {dx:e}, us {du:e}");
+            let what = format!("nx {nx}");
+            for s in one_iteration_is_the_kkt_step(|| lqr_with_zero_columns(nx, seed, false, true), 60 + seed, &what) {
                 // the decoupled controls (columns 3..6 and 9..12 of B are zero) get no feedback
                 for k in s.feedback_gains() {
                     for j in (3..6).chain(9..12) {
-                        assert!(k.row(j).iter().all(|&g| g == 0.0), "{kind:?} nx {nx}: K row {j}");
+                        assert!(k.row(j).iter().all(|&g| g == 0.0), "nx {nx}: K row {j}");
                     }
                 }
             }
@@ -170,15 +174,6 @@ fn every_constant_size_kernel_gives_the_kkt_solution() {
     // dense Jacobians at the sizes with constant-size kernels (12 × 12; 20 and 21 states with 12
     // controls) and next to them, from an infeasible start (FDDP's gap terms)
     for (nx, nu) in [(12, 12), (20, 12), (21, 12), (20, 11), (22, 12)] {
-        let pb = || lqr_problem(nx, nu, 8, nx as u64);
-        let (xs0, us0) = random_guess(&pb(), 3);
-        let mut kkt = KktSolver::new(pb());
-        kkt.solve(&xs0, &us0, 1, false, None).unwrap();
-        for kind in [SolverKind::Ddp, SolverKind::Fddp] {
-            let mut s = DdpSolver::new(kind, pb());
-            s.solve(&xs0, &us0, 1, false, Some(0.0)).unwrap();
-            let (dx, du) = (max_abs_diff(s.xs(), kkt.xs()), max_abs_diff(s.us(), kkt.us()));
-            assert!(dx < 1e-9 && du < 1e-9, "{kind:?} {nx}×{nu}: xs {dx:e}, us {du:e}");
-        }
+        one_iteration_is_the_kkt_step(|| lqr_problem(nx, nu, 8, nx as u64), 3, &format!("{nx}×{nu}"));
     }
 }
