@@ -12,7 +12,7 @@ use ocp_core::{ActionData, ControlBounds, DMatrix, DVector};
 
 /// `ndx` and `nu` of the size-specialised fast paths inlined in every kernel (the force nodes of
 /// the linear and non-linear OCPs, the benchmark LQR).
-const FAST: usize = 12;
+pub(super) const FAST: usize = 12;
 
 /// The coupled controls of a trot node (two stance feet of [`FAST`] controls): fast paths of
 /// their own after the decoupled swing-foot forces are removed.
@@ -26,7 +26,7 @@ const MIN_REDUCED_STATES: usize = 16;
 
 /// State sizes of the force nodes with footholds (20) and with footholds and Δt (21), `nu = 12`:
 /// constant-size copies of the kernels, each [`hardware_copies`] function of its own.
-const WIDE: [usize; 2] = [20, 21];
+pub(super) const WIDE: [usize; 2] = [20, 21];
 
 /// For each node shape `(N, M)` of [`COPIES`] (and each state size `N` of [`WIDE`] for the gap
 /// terms), a copy `$copy::<N, M>` of a kernel with the constants `N` states and `M` controls,
@@ -786,7 +786,8 @@ impl DdpSolver {
             let d = problem.running_data(t);
             let bounds = if boxed { problem.running_model(t).control_bounds().filter(|b| b.is_active()) } else { None };
             // the controls that drop out of the step (swing-foot forces): Q, the gains and Vxx
-            // over the coupled ones only (unconstrained nodes whose state size allows masks)
+            // over the coupled ones only (unconstrained nodes of MIN_REDUCED_STATES or more
+            // states, few enough for masks)
             let split =
                 bounds.is_none() && nu <= MAX_REGISTER_NU && (MIN_REDUCED_STATES..=MAX_SPARSE_ROWS).contains(&ndx);
             let reduced = split && split_controls(decoupled, &mut nw.masks, d);

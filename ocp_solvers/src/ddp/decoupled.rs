@@ -11,7 +11,7 @@
 //! nonzero terms in the same order as over the whole node (the dropped terms are exact zeros),
 //! so the result is the same to the last bit (up to the sign of zero gains).
 
-use super::backward::NodeBlocks;
+use super::backward::{NodeBlocks, FAST, WIDE};
 use crate::kernels::{column_masks, dispatch, Arith};
 use ocp_core::{ActionData, DMatrix, DVector};
 
@@ -77,6 +77,24 @@ impl DecoupledControls {
     }
 }
 
+/// `$body` with `$n`, `$m` bound to `(ndx, nu)`, as constants for the force nodes with footholds
+/// (and Δt) of the quadruped's OCPs (the short loops unroll), as the run-time values otherwise.
+macro_rules! with_node_shape {
+    ($ndx:expr, $nu:expr, |$n:ident, $m:ident| $body:expr) => {
+        match ($ndx, $nu) {
+            (n, FAST) if n == WIDE[0] => {
+                let ($n, $m) = (WIDE[0], FAST);
+                $body
+            }
+            (n, FAST) if n == WIDE[1] => {
+                let ($n, $m) = (WIDE[1], FAST);
+                $body
+            }
+            ($n, $m) => $body,
+        }
+    };
+}
+
 /// The indices of the set bits of `m`, increasing.
 fn bits(mut m: u64) -> impl Iterator<Item = usize> {
     std::iter::from_fn(move || {
@@ -96,13 +114,7 @@ fn bits(mut m: u64) -> impl Iterator<Item = usize> {
 /// Requires `ndx ≤ MAX_SPARSE_ROWS` and `nu ≤` the capacity of `red`.
 #[inline(always)]
 fn split_controls_generic<A: Arith>(red: &mut DecoupledControls, masks: &mut [u64], d: &ActionData) -> bool {
-    // the force nodes of the quadruped's OCPs: constant sizes (short loops unrolled)
-    match (d.lx.len(), d.lu.len()) {
-        (12, 12) => split_controls_sized::<A>(red, masks, d, 12, 12),
-        (20, 12) => split_controls_sized::<A>(red, masks, d, 20, 12),
-        (21, 12) => split_controls_sized::<A>(red, masks, d, 21, 12),
-        (ndx, nu) => split_controls_sized::<A>(red, masks, d, ndx, nu),
-    }
+    with_node_shape!(d.lx.len(), d.lu.len(), |ndx, nu| split_controls_sized::<A>(red, masks, d, ndx, nu))
 }
 
 /// [`split_controls_generic`] with the sizes passed in.
@@ -204,12 +216,9 @@ fn scatter_gains_generic<A: Arith>(
     kfb: &mut DMatrix<f64>,
     kff: &mut DVector<f64>,
 ) -> f64 {
-    match (d.lx.len(), d.lu.len()) {
-        (12, 12) => scatter_gains_sized::<A>(red, d, qu_coupled, shift, kfb, kff, 12, 12),
-        (20, 12) => scatter_gains_sized::<A>(red, d, qu_coupled, shift, kfb, kff, 20, 12),
-        (21, 12) => scatter_gains_sized::<A>(red, d, qu_coupled, shift, kfb, kff, 21, 12),
-        (ndx, nu) => scatter_gains_sized::<A>(red, d, qu_coupled, shift, kfb, kff, ndx, nu),
-    }
+    with_node_shape!(d.lx.len(), d.lu.len(), |ndx, nu| scatter_gains_sized::<A>(
+        red, d, qu_coupled, shift, kfb, kff, ndx, nu
+    ))
 }
 
 /// [`scatter_gains_generic`] with the sizes passed in.
