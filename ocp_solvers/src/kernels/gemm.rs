@@ -102,8 +102,8 @@ pub(super) unsafe fn tile_load<A: Arith, const V: usize, const MASKED: bool>(
     }
 }
 
-/// Columns `j..j + NC` over rows `r0..m`: 12-row tiles (at most 3 columns), 8-row tiles, then
-/// the edge in one 12-, 8- or 4-row tile whose last 4 rows are masked when they pass `m`.
+/// Columns `j..j + NC` over rows `r0..m`: 12-row tiles, 8-row tiles, then the edge in one 12-,
+/// 8- or 4-row tile whose last 4 rows are masked when they pass `m`.
 ///
 /// # Safety
 /// As [`gemm_tile`] for rows `r0..m` of columns `j..j + NC` (checked once by [`gemm`]).
@@ -129,12 +129,12 @@ unsafe fn gemm_cols<A: Arith, const NC: usize>(
     };
     let full = A::mask(4);
     let mut i = r0;
-    while NC <= 3 && i + 12 <= m {
+    while i + 12 <= m {
         gemm_tile::<A, 3, NC, false>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha, full);
         i += 12;
     }
     let mut rem = m - i;
-    if NC <= 3 && rem > 8 {
+    if rem > 8 {
         let tail = A::mask(rem - 8);
         gemm_tile::<A, 3, NC, true>(c.add(j * ldc + i), ldc, at(i), a.add(i), lda, bj, ldb, k, alpha, tail);
         return;
@@ -200,11 +200,12 @@ pub(crate) fn gemm<A: Arith>(
         }
     };
     let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
-    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) when there are more
-    // than 12 rows; 8 × 4 and 4 × 4 otherwise (a 12 × 4 tile needs more than the 16 registers;
-    // measured slightly faster at exactly 12 rows) and for `lower` products (4-column groups
-    // start on the diagonal: 24 instead of 27 register columns of a 12 × 12 triangle)
-    let nc = if m > 12 && !lower { 3 } else { 4 };
+    // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) from 12 rows on; 4-column
+    // groups below 12 rows and for `lower` products (the groups start on the diagonal: 24 instead
+    // of 27 register columns of a 12 × 12 triangle), whose 12-row tiles hold 12 accumulators, 3
+    // loads and the broadcast: all 16 registers (LQR iteration 40.7 → 39.0 µs against 8 × 4 +
+    // 4 × 4 tiles at exactly 12 rows; the lower products gained most)
+    let nc = if m >= 12 && !lower { 3 } else { 4 };
     let mut j = 0;
     while j < n {
         let r0 = if lower { (j.min(m) / 4) * 4 } else { 0 };
