@@ -203,7 +203,9 @@ pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) 
     let mut swing_ref = swing_sample;
     // nominal node time per real time: 1, or dt / Δt* for the current phase under the Δt OCP
     let (mut rate, mut clock) = (1.0f64, 0.0f64);
-    let mut contacts = gait.contacts(0);
+    // the robot starts standing on its four feet: the feet that the gait has in swing at t = 0
+    // lift off at the first cycle (their swings start there, from where they stand)
+    let mut contacts = [true; 4];
     let mut forces_w = [Vector3::zeros(); 4];
     let mut landing_w = [[0.0; 2]; 4];
     let (mut mpc_ms, mut mpc_max, mut mpc_count, mut wbc_ms) = (0.0, 0.0f64, 0usize, 0.0);

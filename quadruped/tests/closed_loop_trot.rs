@@ -32,6 +32,46 @@ fn every_ocp_follows_lateral_and_yaw_commands() {
 }
 
 #[test]
+fn the_first_steps_of_a_trot_land_under_the_shoulders_without_twisting_the_base() {
+    // The feet that the gait has in swing at t = 0 lift off from standing: each first landing is
+    // within 2 cm of where it lifted off (the command is still 0 at 0.3 s of the ramp) and the
+    // heading stays within 0.03 rad. (Once, these swings started from an unset state and landed
+    // 10 cm out, and the footstep OCP's landing points followed the feet in the air: 0.2 rad of
+    // yaw in the first step.)
+    use quadruped::closed_loop::run_observed;
+    for ocp in OcpKind::ALL {
+        let cfg = LoopConfig::trot(ocp, 0.3, 0.6).unwrap();
+        let (mut start, mut landed, mut prev) = (None::<[[f64; 3]; 4]>, [None::<[f64; 3]>; 4], [true; 4]);
+        let mut max_yaw = 0.0f64;
+        run_observed(&cfg, &mut |s| {
+            let p = s.foot_positions.map(|p| [p[0], p[1], p[2]]);
+            start.get_or_insert(p);
+            for i in 0..4 {
+                if s.contacts[i] && !prev[i] && landed[i].is_none() {
+                    landed[i] = Some(p[i]);
+                }
+            }
+            prev = s.contacts;
+            let (qz, qw) = (s.q[5], s.q[6]);
+            max_yaw = max_yaw.max((2.0 * qz.atan2(qw)).abs());
+        })
+        .unwrap();
+        let start = start.unwrap();
+        println!("{ocp:?}: first landings {landed:?}, from {start:?}, max |yaw| {max_yaw:.4} rad");
+        assert!(max_yaw < 0.03, "{ocp:?}: the base twisted by {max_yaw} rad");
+        let mut count = 0;
+        for i in 0..4 {
+            if let Some(l) = landed[i] {
+                let d = ((l[0] - start[i][0]).powi(2) + (l[1] - start[i][1]).powi(2)).sqrt();
+                assert!(d < 0.02, "{ocp:?} foot {i}: first landing {d} m from its lift-off point");
+                count += 1;
+            }
+        }
+        assert!(count >= 2, "{ocp:?}: only {count} feet landed in 0.6 s");
+    }
+}
+
+#[test]
 fn standing_in_the_closed_loop_drifts_less_than_a_centimetre_in_10_s() {
     for ocp in [OcpKind::Linear, OcpKind::Footstep] {
         let mut cfg = LoopConfig::trot(ocp, 0.0, 10.0).unwrap();

@@ -229,15 +229,21 @@ impl Mpc {
         }
     }
 
-    /// `x0 = [x, c, Δt]`: stance feet stand where they are; a swing foot's parameter starts at
-    /// its current position and its step node moves it to the landing point.
+    /// `x0 = [x, c, Δt]`: stance feet stand where they are; a swing foot's parameter starts
+    /// under its shoulder (the original's `p0`) and its step node moves it to the landing point,
+    /// so the step cost `½‖w_step·Δc‖²` measures the step from there. (Started at the foot's
+    /// position in the air, the step cost pulled each cycle's landing point toward where the
+    /// previous cycle's swing had taken the foot: in closed loop the first swings of a trot ran
+    /// away outward and twisted the base by 0.2 rad.)
     fn write_x0(&self, input: &MpcInput, x0: &mut DVector<f64>) {
         let pl = layout_of(self.settings.kind);
         x0.as_mut_slice()[..12].copy_from_slice(&input.state);
         if pl.feet {
+            let stance = input.gait.contacts(0);
             for i in 0..4 {
-                x0[12 + 2 * i] = input.feet[i][0];
-                x0[13 + 2 * i] = input.feet[i][1];
+                let c = if stance[i] { input.feet[i] } else { self.settings.params.shoulders[i] };
+                x0[12 + 2 * i] = c[0];
+                x0[13 + 2 * i] = c[1];
             }
         }
         if let Some(i) = pl.dt_index() {
