@@ -102,7 +102,7 @@ pub fn render_report(r: &StudyResults) -> String {
         writeln!(s, "16 force nodes of 0.02 s, trot, vx* = 0.3 m/s, warm-started as in an MPC cycle, one thread.\n");
     let _ = writeln!(
         s,
-        "| OCP | nodes | nx | solver | trials | mean (ms) | min (ms) | max (ms) | paper (ms) | Crocoddyl here (ms) |"
+        "| OCP | nodes | nx | solver | trials | mean (ms) | min (ms) | max (ms) | paper (ms) | Crocoddyl 3.2.1 (ms)¹ |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for b in &r.bench {
@@ -124,7 +124,9 @@ pub fn render_report(r: &StudyResults) -> String {
     let _ = writeln!(
         s,
         "\nThe paper's timings were taken on its authors' machine (and include Python bindings); the \
-         project's targets were 3× faster than Crocoddyl here (0.022 / 0.023 / 0.037 / 0.045 ms).\n"
+         project's targets were 3× faster than Crocoddyl (0.022 / 0.023 / 0.037 / 0.045 ms). ¹ The same \
+         models in Crocoddyl, measured once on the project's first machine (AMD EPYC Zen 1, 2 vCPUs), \
+         not by this command: compare across machines with care.\n"
     );
 
     let _ = writeln!(s, "## §IX-A: DDP (cone penalty) vs the convex-MPC QP (hard cone)\n");
