@@ -231,10 +231,9 @@ impl Mpc {
 
     /// `x0 = [x, c, Δt]`: stance feet stand where they are; a swing foot's parameter starts
     /// under its shoulder (the original's `p0`) and its step node moves it to the landing point,
-    /// so the step cost `½‖w_step·Δc‖²` measures the step from there. (Started at the foot's
-    /// position in the air, the step cost pulled each cycle's landing point toward where the
-    /// previous cycle's swing had taken the foot: in closed loop the first swings of a trot ran
-    /// away outward and twisted the base by 0.2 rad.)
+    /// so the step cost `½‖w_step·Δc‖²` measures the step from there and not from the foot's
+    /// position in the air, which the previous cycle's landing point decided (a feedback loop;
+    /// docs/closed-loop.md, "The start of a walk").
     fn write_x0(&self, input: &MpcInput, x0: &mut DVector<f64>) {
         let pl = layout_of(self.settings.kind);
         x0.as_mut_slice()[..12].copy_from_slice(&input.state);
