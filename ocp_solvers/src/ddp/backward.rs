@@ -3,6 +3,8 @@
 use super::decoupled::{scatter_gains, split_controls};
 use super::workspace::{NodeWork, Workspace, MAX_REGISTER_NU};
 use super::DdpSolver;
+#[cfg(target_arch = "x86_64")]
+use crate::kernels::{avx512_available, q_products_12};
 use crate::kernels::{
     cholesky, column_masks, dispatch, for_each_const, gemm, gemm_runs, gemm_sparse, gemv_t_sparse, ldl4, solve_panels,
     solve_right_llt, solve_scalar, symmetrize_from_lower, symmetrize_lower, transpose, Arith, Init, MAX_SPARSE_ROWS,
@@ -268,21 +270,27 @@ fn q_function_dense<A: Arith>(
     let nz = ndx + nu;
     let (fx, fu, v) = (d.fx, d.fu, vxx1.as_slice());
     let w = nw.w.as_mut_slice();
-    let (wx, wu) = w.split_at_mut(ndx * ndx);
     // [Fx Fu]ᵀ, so that Q = L + [Fx Fu]ᵀ W runs in column (axpy) form
     let ft = nw.fxfut.as_mut_slice();
     transpose::<A>(ft, nz, fx, ndx, ndx, ndx);
     transpose::<A>(&mut ft[ndx..], nz, fu, ndx, ndx, nu);
     let ft = nw.fxfut.as_slice();
     let q = nw.q.as_mut_slice();
-    // control columns first: the gains only need them (and Qu)
-    gemm::<A>(wu, ndx, Init::Zero, v, ndx, fu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu, ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(&mut q[ndx * nz + ndx..], nz, Init::From(d.luu, nu), &ft[ndx..], nz, wu, ndx, nu, ndx, nu, 1.0, true);
     let qv = &mut nw.qv.as_mut_slice()[..nz];
     qv[..ndx].copy_from_slice(d.lx);
     qv[ndx..].copy_from_slice(d.lu);
     gemm::<A>(qv, nz, Init::Acc, ft, nz, vx1.as_slice(), ndx, nz, ndx, 1, 1.0, false);
+    #[cfg(target_arch = "x86_64")]
+    if A::HARDWARE && ndx == FAST && nu == FAST && avx512_available() {
+        // SAFETY: AVX-512F is available (checked)
+        unsafe { q_products_12(q, w, ft, v, d.lxx, d.lxu, d.luu) };
+        return;
+    }
+    let (wx, wu) = w.split_at_mut(ndx * ndx);
+    // control columns first: the gains only need them (and Qu)
+    gemm::<A>(wu, ndx, Init::Zero, v, ndx, fu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu, ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(&mut q[ndx * nz + ndx..], nz, Init::From(d.luu, nu), &ft[ndx..], nz, wu, ndx, nu, ndx, nu, 1.0, true);
     gemm::<A>(wx, ndx, Init::Zero, v, ndx, fx, ndx, ndx, ndx, ndx, 1.0, false);
     gemm::<A>(q, nz, Init::From(d.lxx, ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
 }

@@ -7,6 +7,11 @@
 
 pub(crate) use ocp_core::simd::{fma_available, Arith, Fused, Plain};
 
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx512::{avx512_available, q_products_12};
+
 mod gemm;
 use gemm::extent;
 #[cfg(test)]
