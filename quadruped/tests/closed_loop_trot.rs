@@ -111,3 +111,50 @@ fn a_timing_gain_outside_0_1_is_refused() {
         assert!(e.to_string().contains("timing gain must be in (0, 1]"), "{e}");
     }
 }
+
+#[test]
+fn swing_feet_stay_off_the_ground_and_land_on_time_without_an_impact() {
+    // the sole follows the swing bump: no ground contact during the swing (after its first 20 ms),
+    // contact within 6 ms of the planned touchdown and no large impact (with the original's joint
+    // PD on the measured state the feet hit the ground 33 ms early, bounced, and landed 11 ms
+    // late at 175 N; now ≈ 45 N for one tick)
+    use quadruped::closed_loop::run_observed;
+    let cfg = LoopConfig::trot(OcpKind::Linear, 0.3, 3.0).unwrap();
+    let mut prev = [true; 4];
+    // ticks since the last switch of each foot's stance flag; ms since its last contact force
+    let mut ticks = [0usize; 4];
+    let mut touched = [false; 4];
+    let (mut in_swing, mut peak, mut late, mut landings) = (0.0f64, 0.0f64, 0, 0);
+    let m = run_observed(&cfg, &mut |s| {
+        for i in 0..4 {
+            let fz = s.contact_forces[i].z;
+            ticks[i] = if prev[i] != s.contacts[i] { 1 } else { ticks[i] + 1 };
+            if s.contacts[i] && ticks[i] == 1 {
+                touched[i] = false;
+            }
+            touched[i] |= s.contacts[i] && fz > 1.0;
+            if s.time > 1.0 {
+                if !s.contacts[i] && ticks[i] > 20 {
+                    in_swing = in_swing.max(fz);
+                }
+                if s.contacts[i] && ticks[i] <= 30 {
+                    peak = peak.max(fz);
+                }
+                if s.contacts[i] && ticks[i] == 6 {
+                    landings += 1;
+                    if !touched[i] {
+                        late += 1;
+                    }
+                }
+            }
+        }
+        prev = s.contacts;
+    })
+    .unwrap();
+    println!("{m:?}\nforce during swings {in_swing} N, touchdown peak {peak} N, {late} of {landings} landings late");
+    assert!(!m.fell);
+    assert!(landings >= 20, "{landings} landings");
+    assert!(in_swing < 1.0, "a swing foot pushed on the ground with {in_swing} N");
+    assert_eq!(late, 0, "{late} of {landings} landings more than 6 ms after the planned touchdown");
+    assert!(peak < 80.0, "touchdown peak {peak} N");
+}

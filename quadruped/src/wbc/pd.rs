@@ -1,20 +1,26 @@
-//! Joint PD + feed-forward with saturation (the original "hybrid" PD+ of the TSID controller).
+//! Joint PD + feed-forward with saturation (the "hybrid" PD+ of the original TSID controller).
 //!
 //! From the QP's joint accelerations `a`: `q_des = q + v·dt` (the joint part of `integrate(q, v·dt)`),
 //! `v_des = v + a·dt`, then per joint
 //!
 //! `τ = clamp(τ_ff + P(q_des − q) + D(v_des − v), −τ_max, τ_max)`,
 //!
-//! with `P = 3.0`, `D = [1.0, 0.3, 0.3]` for (HAA, HFE, KFE) of every leg and `τ_max = 2.5 N·m`.
+//! with `τ_max = 2.5 N·m`. The original ran TSID on its own integrated state and used `P = 3.0`,
+//! `D = [1.0, 0.3, 0.3]` for (HAA, HFE, KFE) to tie the robot to it ([`JointPd::original`]). Our
+//! QP runs on the measured state, so `q_des − q = v·dt` and `v_des − v = a·dt`: the PD terms are
+//! `P·dt·v` (anti-damping) and `D·dt·a` (on the light legs, a third to all of the inertial torque
+//! added again). The default is therefore `P = D = 0`: the feed-forward torques, saturated
+//! (docs/closed-loop.md, "Swing tracking").
 
 use super::error::WbcError;
 
-/// Gains and saturation of the joint PD (defaults from the original).
+/// Gains and saturation of the joint PD.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointPd {
-    /// Proportional gain `P` (N·m/rad). Default 3.0.
+    /// Proportional gain `P` (N·m/rad). Default 0 (the original: 3.0).
     pub p: f64,
-    /// Derivative gains `D` per leg joint (HAA, HFE, KFE) (N·m·s/rad). Default [1.0, 0.3, 0.3].
+    /// Derivative gains `D` per leg joint (HAA, HFE, KFE) (N·m·s/rad). Default 0 (the original:
+    /// [1.0, 0.3, 0.3]).
     pub d: [f64; 3],
     /// Symmetric saturation `τ_max` (N·m). Default 2.5.
     pub torque_limit: f64,
@@ -22,11 +28,16 @@ pub struct JointPd {
 
 impl Default for JointPd {
     fn default() -> Self {
-        Self { p: 3.0, d: [1.0, 0.3, 0.3], torque_limit: 2.5 }
+        Self { p: 0.0, d: [0.0; 3], torque_limit: 2.5 }
     }
 }
 
 impl JointPd {
+    /// The original controller's gains: `P = 3.0`, `D = [1.0, 0.3, 0.3]`, `τ_max = 2.5 N·m`.
+    pub fn original() -> Self {
+        Self { p: 3.0, d: [1.0, 0.3, 0.3], torque_limit: 2.5 }
+    }
+
     /// Checks finite, non-negative gains and a positive limit.
     pub fn validate(&self) -> Result<(), WbcError> {
         let gains_ok = std::iter::once(self.p).chain(self.d).all(|x| x.is_finite() && x >= 0.0);
