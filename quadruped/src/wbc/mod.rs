@@ -10,7 +10,8 @@
 //!    [`SwingTrajectory`], w 1000), base roll/pitch (and height) (w 100), posture (w 1), forces close
 //!    to the MPC's (w 1000). The equalities are eliminated by a null-space basis ([`NullSpace`]),
 //!    leaving 12 variables solved by a dense Goldfarb–Idnani active-set method ([`DenseQp`]);
-//! 3. `τ_ff = M_a v̇ + h_a − J_{c,a}ᵀ f`, then `τ = sat(τ_ff + P(q_des − q) + D(v_des − v))` ([`JointPd`]).
+//! 3. `τ_ff = M_a v̇ + h_a − J_{c,a}ᵀ f`, then `τ = sat(τ_ff + P(q_des − q) + D(v_des − v))` ([`JointPd`];
+//!    `P = D = 0` by default: on the measured state the original's gains amplify the swing).
 //!
 //! Nothing allocates per tick after construction.
 
