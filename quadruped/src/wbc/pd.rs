@@ -8,9 +8,10 @@
 //! with `τ_max = 2.5 N·m`. The original ran TSID on its own integrated state and used `P = 3.0`,
 //! `D = [1.0, 0.3, 0.3]` for (HAA, HFE, KFE) to tie the robot to it ([`JointPd::original`]). Our
 //! QP runs on the measured state, so `q_des − q = v·dt` and `v_des − v = a·dt`: the PD terms are
-//! `P·dt·v` (anti-damping) and `D·dt·a` (on the light legs, a third to all of the inertial torque
-//! added again). The default is therefore `P = D = 0`: the feed-forward torques, saturated
-//! (docs/closed-loop.md, "Swing tracking").
+//! `P·dt·v` (anti-damping) and `D·dt·a` (on the light legs a sizeable part of the inertial torque
+//! added again: the swing overshot its apex by 27 % and the feet hit the ground early). The default
+//! is therefore `P = D = 0`: the feed-forward torques, saturated (docs/closed-loop.md, "Swing
+//! tracking").
 
 use super::error::WbcError;
 
