@@ -286,13 +286,30 @@ fn q_function_dense<A: Arith>(
         unsafe { q_products_12(q, w, ft, v, d.lxx, d.lxu, d.luu) };
         return;
     }
+    q_products_dense::<A>(q, w, ft, [fx, fu, v], [d.lxx, d.lxu, d.luu], ndx, nu);
+}
+
+/// `W = V'xx·[Fx Fu]` into `w` (`ndx × nz`), then `Qxu`, the lower parts of `Quu` and `Qxx` of
+/// `Q = L + [Fx Fu]ᵀ·W` into the `nz × nz` `q`, for `ft = [Fx Fu]ᵀ` and `L`'s blocks
+/// `[Lxx, Lxu, Luu]` (the 4-lane products of [`q_function_dense`]).
+#[inline(always)]
+fn q_products_dense<A: Arith>(
+    q: &mut [f64],
+    w: &mut [f64],
+    ft: &[f64],
+    [fx, fu, v]: [&[f64]; 3],
+    [lxx, lxu, luu]: [&[f64]; 3],
+    ndx: usize,
+    nu: usize,
+) {
+    let nz = ndx + nu;
     let (wx, wu) = w.split_at_mut(ndx * ndx);
     // control columns first: the gains only need them (and Qu)
     gemm::<A>(wu, ndx, Init::Zero, v, ndx, fu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(d.lxu, ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
-    gemm::<A>(&mut q[ndx * nz + ndx..], nz, Init::From(d.luu, nu), &ft[ndx..], nz, wu, ndx, nu, ndx, nu, 1.0, true);
+    gemm::<A>(&mut q[ndx * nz..], nz, Init::From(lxu, ndx), ft, nz, wu, ndx, ndx, ndx, nu, 1.0, false);
+    gemm::<A>(&mut q[ndx * nz + ndx..], nz, Init::From(luu, nu), &ft[ndx..], nz, wu, ndx, nu, ndx, nu, 1.0, true);
     gemm::<A>(wx, ndx, Init::Zero, v, ndx, fx, ndx, ndx, ndx, ndx, 1.0, false);
-    gemm::<A>(q, nz, Init::From(d.lxx, ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
+    gemm::<A>(q, nz, Init::From(lxx, ndx), ft, nz, wx, ndx, ndx, ndx, ndx, 1.0, true);
 }
 /// A Jacobian at most `1/SPARSE_DENSITY` nonzero takes the entry-by-entry products.
 const SPARSE_DENSITY: usize = 4;
@@ -868,5 +885,69 @@ impl DdpSolver {
             }
         }
         Ok(imp)
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::kernels::Fused;
+
+    /// `N` states and `N` controls, `NZ = 2N` rows of `Q`.
+    const N: usize = FAST;
+    const NZ: usize = 2 * FAST;
+
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn transposed(fx: &[f64], fu: &[f64]) -> Vec<f64> {
+        let mut ft = vec![0.0; NZ * N];
+        transpose::<Fused>(&mut ft, NZ, fx, N, N, N);
+        transpose::<Fused>(&mut ft[N..], NZ, fu, N, N, N);
+        ft
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn four_lane(q: &mut [f64], w: &mut [f64], ft: &[f64], fv: [&[f64]; 3], l: [&[f64]; 3]) {
+        q_products_dense::<Fused>(q, w, ft, fv, l, N, N);
+    }
+
+    #[test]
+    fn the_avx512_q_products_equal_the_four_lane_ones_bit_for_bit() {
+        if !avx512_available() {
+            eprintln!("skipped: this CPU has no AVX-512F");
+            return;
+        }
+        let m = |seed: usize| -> Vec<f64> { (0..N * N).map(|i| ((i * 37 + seed * 11) as f64 * 0.173).sin()).collect() };
+        let (fx, fu, g) = (m(1), m(2), m(3));
+        // an exactly symmetric V'xx, as the pass leaves it
+        let mut v = vec![0.0; N * N];
+        for j in 0..N {
+            for i in 0..N {
+                v[j * N + i] = if i >= j { g[j * N + i] } else { g[i * N + j] };
+            }
+        }
+        let (lxx, lxu, luu) = (m(4), m(5), m(6));
+        let (mut q4, mut w4) = (vec![f64::NAN; NZ * NZ], vec![0.0; N * NZ]);
+        let (mut q8, mut wt) = (vec![f64::NAN; NZ * NZ], vec![0.0; NZ * N]);
+        // SAFETY: AVX-512F, AVX2 and FMA are available (checked above)
+        unsafe {
+            let ft = transposed(&fx, &fu);
+            four_lane(&mut q4, &mut w4, &ft, [&fx, &fu, &v], [&lxx, &lxu, &luu]);
+            q_products_12(&mut q8, &mut wt, &ft, &v, &lxx, &lxu, &luu);
+        }
+        let mut compared = 0;
+        for (k, (a, b)) in q4.iter().zip(&q8).enumerate() {
+            if !a.is_nan() {
+                assert_eq!(a.to_bits(), b.to_bits(), "entry ({}, {})", k % NZ, k / NZ);
+                compared += 1;
+            }
+        }
+        // every entry of the lower triangles and of Qxu
+        assert!(compared >= NZ * (NZ + 1) / 2, "{compared}");
+        // and Wᵀ is the transpose of W
+        for j in 0..NZ {
+            for i in 0..N {
+                assert_eq!(wt[i * NZ + j].to_bits(), w4[j * N + i].to_bits());
+            }
+        }
     }
 }

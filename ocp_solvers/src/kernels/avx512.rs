@@ -7,7 +7,8 @@
 //! about 1 900. Every entry is the same sum as in [`super::gemm`]: `Wᵀ[i, j] = Σ_p Fᵀ[i, p]·V[p, j]`
 //! takes the products `V[j, p]·F[p, i]` of `W[j, i]` in the same order (an FMA's product
 //! commutes), and `Q[i, j] = (Σ_p W[p, j]·Fᵀ[i, p]) + L[i, j]` as there, so the lanes round
-//! alike — provided `V'xx` is exactly symmetric, as the pass leaves it at every running node (at
+//! alike (test `the_avx512_q_products_equal_the_four_lane_ones_bit_for_bit` in `ddp/backward.rs`)
+//! — provided `V'xx` is exactly symmetric, as the pass leaves it at every running node (at
 //! the last one it is the terminal model's `Lxx`: an `Lxx` asymmetric by round-off gives `Vᵀ`
 //! instead of `V` there, equally valid, not the same bits). x86-64 only.
 
@@ -133,73 +134,6 @@ pub(crate) unsafe fn q_products_12(
         for (c, accc) in acc.iter().enumerate() {
             let j = 8 + c;
             _mm256_storeu_pd(qp.add(j * NZ + 8), _mm256_add_pd(*accc, _mm256_loadu_pd(lxx.as_ptr().add(j * N + 8))));
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::kernels::{gemm, transpose, Fused, Init};
-
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn four_lane(q: &mut [f64], w: &mut [f64], ft: &[f64], fx: &[f64], fu: &[f64], v: &[f64], l: [&[f64]; 3]) {
-        let [lxx, lxu, luu] = l;
-        let (wx, wu) = w.split_at_mut(N * N);
-        gemm::<Fused>(wu, N, Init::Zero, v, N, fu, N, N, N, N, 1.0, false);
-        gemm::<Fused>(&mut q[N * NZ..], NZ, Init::From(lxu, N), ft, NZ, wu, N, N, N, N, 1.0, false);
-        gemm::<Fused>(&mut q[N * NZ + N..], NZ, Init::From(luu, N), &ft[N..], NZ, wu, N, N, N, N, 1.0, true);
-        gemm::<Fused>(wx, N, Init::Zero, v, N, fx, N, N, N, N, 1.0, false);
-        gemm::<Fused>(q, NZ, Init::From(lxx, N), ft, NZ, wx, N, N, N, N, 1.0, true);
-    }
-
-    #[test]
-    fn the_avx512_q_products_equal_the_four_lane_ones_bit_for_bit() {
-        if !avx512_available() {
-            eprintln!("skipped: this CPU has no AVX-512F");
-            return;
-        }
-        let m = |seed: usize| -> Vec<f64> { (0..N * N).map(|i| ((i * 37 + seed * 11) as f64 * 0.173).sin()).collect() };
-        let (fx, fu, g) = (m(1), m(2), m(3));
-        // an exactly symmetric V'xx, as the pass leaves it
-        let mut v = vec![0.0; N * N];
-        for j in 0..N {
-            for i in 0..N {
-                v[j * N + i] = if i >= j { g[j * N + i] } else { g[i * N + j] };
-            }
-        }
-        let (lxx, lxu, luu) = (m(4), m(5), m(6));
-        let mut ft = vec![0.0; NZ * N];
-        // SAFETY: AVX2 and FMA are available (implied by avx512_available)
-        unsafe {
-            #[target_feature(enable = "avx2,fma")]
-            unsafe fn t(ft: &mut [f64], fx: &[f64], fu: &[f64]) {
-                transpose::<Fused>(ft, NZ, fx, N, N, N);
-                transpose::<Fused>(&mut ft[N..], NZ, fu, N, N, N);
-            }
-            t(&mut ft, &fx, &fu);
-        }
-        let (mut q4, mut w4) = (vec![f64::NAN; NZ * NZ], vec![0.0; N * NZ]);
-        let (mut q8, mut wt) = (vec![f64::NAN; NZ * NZ], vec![0.0; NZ * N]);
-        // SAFETY: checked above
-        unsafe {
-            four_lane(&mut q4, &mut w4, &ft, &fx, &fu, &v, [&lxx, &lxu, &luu]);
-            q_products_12(&mut q8, &mut wt, &ft, &v, &lxx, &lxu, &luu);
-        }
-        let mut compared = 0;
-        for (k, (a, b)) in q4.iter().zip(&q8).enumerate() {
-            if !a.is_nan() {
-                assert_eq!(a.to_bits(), b.to_bits(), "entry ({}, {})", k % NZ, k / NZ);
-                compared += 1;
-            }
-        }
-        // every entry of the lower triangles and of Qxu
-        assert!(compared >= NZ * (NZ + 1) / 2, "{compared}");
-        // and Wᵀ is the transpose of W
-        for j in 0..NZ {
-            for i in 0..N {
-                assert_eq!(wt[i * NZ + j].to_bits(), w4[j * N + i].to_bits());
-            }
         }
     }
 }
