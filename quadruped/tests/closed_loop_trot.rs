@@ -121,7 +121,8 @@ fn swing_feet_stay_off_the_ground_and_land_on_time_without_an_impact() {
     use quadruped::closed_loop::run_observed;
     let cfg = LoopConfig::trot(OcpKind::Linear, 0.3, 3.0).unwrap();
     let mut prev = [true; 4];
-    // ticks since the last switch of each foot's stance flag; ms since its last contact force
+    // ticks since the last switch of each foot's stance flag; whether it has pushed on the ground
+    // since its touchdown
     let mut ticks = [0usize; 4];
     let mut touched = [false; 4];
     let (mut in_swing, mut peak, mut late, mut landings) = (0.0f64, 0.0f64, 0, 0);
