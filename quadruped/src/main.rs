@@ -5,6 +5,19 @@ use quadruped::cli::bench::bench_ocp;
 use quadruped::mpc::OcpKind;
 use std::process::ExitCode;
 
+/// `println!` for the results: a reader that closed the pipe early (`quadruped bench --json |
+/// head -1`) is not an error, and the rest of the command (its files and plots) still runs; any
+/// other write error is returned.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        match writeln!(std::io::stdout().lock(), $($arg)*) {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+            r => r?,
+        }
+    }};
+}
+
 #[derive(Parser)]
 #[command(name = "quadruped", about = "Solo-12 predictive-control study (Corbères et al., ICRA 2021)")]
 struct Cli {
@@ -184,9 +197,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
             let s = walk(&opts, !json)?;
             if json {
-                println!("{}", serde_json::to_string(&s)?);
+                say!("{}", serde_json::to_string(&s)?);
             } else {
-                println!(
+                say!(
                     "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
                     s.ocp,
                     s.gait,
@@ -209,28 +222,42 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     s.wall_s
                 );
                 if let Some(f) = &s.failure {
-                    println!("the controller stopped the run: {f}");
+                    say!("the controller stopped the run: {f}");
                 }
                 let d = out.display();
-                println!("log: {d}/walk.csv, summary: {d}/summary.json");
-                println!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");
+                say!("log: {d}/walk.csv, summary: {d}/summary.json");
+                say!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");
             }
         }
         Command::Bench { ocp, trials, json } => {
             if !json {
-                println!(
+                say!(
                     "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10} {:>10} {:>10}",
-                    "ocp", "nodes", "nx", "solver", "trials", "mean ms", "min ms", "max ms"
+                    "ocp",
+                    "nodes",
+                    "nx",
+                    "solver",
+                    "trials",
+                    "mean ms",
+                    "min ms",
+                    "max ms"
                 );
             }
             for kind in ocp.kinds() {
                 let row = bench_ocp(kind, trials as usize)?;
                 if json {
-                    println!("{}", serde_json::to_string(&row)?);
+                    say!("{}", serde_json::to_string(&row)?);
                 } else {
-                    println!(
+                    say!(
                         "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10.4} {:>10.4} {:>10.4}",
-                        row.ocp, row.nodes, row.nx, row.solver, row.trials, row.mean_ms, row.min_ms, row.max_ms
+                        row.ocp,
+                        row.nodes,
+                        row.nx,
+                        row.solver,
+                        row.trials,
+                        row.mean_ms,
+                        row.min_ms,
+                        row.max_ms
                     );
                 }
             }
@@ -241,11 +268,15 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             }
             let c = quadruped::baseline::compare_with_ddp(vx)?;
             if json {
-                println!("{}", serde_json::to_string(&c)?);
+                say!("{}", serde_json::to_string(&c)?);
             } else {
-                println!(
+                say!(
                     "vx = {:.3} m/s, {} nodes: force RMSE DDP vs QP = {:.3e} N (max {:.3e} N), DDP iterations {}",
-                    c.vx, c.nodes, c.rmse_n, c.max_abs_n, c.ddp_iters
+                    c.vx,
+                    c.nodes,
+                    c.rmse_n,
+                    c.max_abs_n,
+                    c.ddp_iters
                 );
             }
         }
@@ -261,15 +292,15 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
             let r = region(&opts, !json)?;
             if json {
-                println!("{}", serde_json::to_string(&r.counts)?);
+                say!("{}", serde_json::to_string(&r.counts)?);
             } else {
                 for c in &r.counts {
-                    println!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
+                    say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
                 }
                 for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
-                    println!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
+                    say!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
                 }
-                println!("cells: {}/region_<plane>.csv, plots: {}/region_<plane>.png", out.display(), out.display());
+                say!("cells: {}/region_<plane>.csv, plots: {}/region_<plane>.png", out.display(), out.display());
             }
         }
         Command::Perturb { ocp, force, duration, out, json } => {
@@ -283,10 +314,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
             let runs = perturb_all(&ocps, &settings, &out)?;
             if json {
-                println!("{}", serde_json::to_string(&runs)?);
+                say!("{}", serde_json::to_string(&runs)?);
             } else {
                 for r in &runs {
-                    println!(
+                    say!(
                         "{:<10} push {force:.0} N × {:.0} ms: {}; peak |vy| {:.3} m/s; longest stance after the push {:.3} s (nominal {:.3}); largest push survived {:.0} ± {:.0} N (Δv {:.2} m/s)",
                         r.ocp,
                         duration * 1e3,
@@ -300,13 +331,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     );
                 }
                 let d = out.display();
-                println!("plots: {d}/perturb_angles.png, {d}/perturb_velocity.png, {d}/perturb_stance.png");
+                say!("plots: {d}/perturb_angles.png, {d}/perturb_velocity.png, {d}/perturb_stance.png");
             }
         }
         Command::Study { out, quick } => {
             use quadruped::cli::study::{study, StudyOptions};
             study(&StudyOptions { out: out.clone(), quick }, true)?;
-            println!("report: {}/report.md", out.display());
+            say!("report: {}/report.md", out.display());
         }
     }
     Ok(())
