@@ -3,15 +3,20 @@
 
 use std::sync::OnceLock;
 
-/// True when the CPU has AVX2 and FMA, so kernels compiled with
-/// `#[target_feature(enable = "avx2,fma")]` may run (tested once, then cached). Binaries stay
+/// True when the CPU has AVX2 and FMA (and POPCNT, BMI1, BMI2), so kernels compiled with
+/// `#[target_feature(enable = "avx2,fma")]` (plus those three) may run (tested once, then cached). Binaries stay
 /// portable: no `-C target-cpu=native` is needed.
 pub fn fma_available() -> bool {
     static FMA: OnceLock<bool> = OnceLock::new();
     *FMA.get_or_init(|| {
         #[cfg(target_arch = "x86_64")]
         {
-            std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+            // every AVX2 CPU has POPCNT and BMI1/2 too; the kernels use them for their bit masks
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("popcnt")
+                && std::arch::is_x86_feature_detected!("bmi1")
+                && std::arch::is_x86_feature_detected!("bmi2")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {

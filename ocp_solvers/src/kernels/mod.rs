@@ -186,18 +186,19 @@ pub(crate) fn solve_right_llt<A: Arith>(r: &mut [f64], l: &[f64], m: usize, n: u
 }
 
 /// Runs `$body` (a generic function call with `$A: Arith`) through the AVX2 + FMA instantiation
+/// (also compiled with POPCNT and BMI1/2 for the sparsity masks' bit counts and scans)
 /// when available, the baseline one otherwise.
 macro_rules! dispatch {
     ($name:ident, fn($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty, $generic:ident) => {
         pub(crate) fn $name($($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             {
-                #[target_feature(enable = "avx2,fma")]
+                #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2")]
                 unsafe fn fused($($arg: $ty),*) -> $ret {
                     $generic::<$crate::kernels::Fused>($($arg),*)
                 }
                 if $crate::kernels::fma_available() {
-                    // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
+                    // SAFETY: the CPU supports AVX2, FMA, POPCNT and BMI1/2 (checked at run time).
                     return unsafe { fused($($arg),*) };
                 }
             }
