@@ -4,8 +4,8 @@
 use std::sync::OnceLock;
 
 /// True when the CPU has AVX2 and FMA (and POPCNT, BMI1, BMI2), so kernels compiled with
-/// `#[target_feature(enable = "avx2,fma")]` (plus those three) may run (tested once, then cached). Binaries stay
-/// portable: no `-C target-cpu=native` is needed.
+/// `#[target_feature(enable = "avx2,fma")]` (plus those three) may run (tested once, then
+/// cached). Binaries stay portable: no `-C target-cpu=native` is needed.
 pub fn fma_available() -> bool {
     static FMA: OnceLock<bool> = OnceLock::new();
     *FMA.get_or_init(|| {

@@ -37,7 +37,8 @@ pub(super) const WIDE: [usize; 2] = [20, 21];
 /// minutes per copy over the one giant function (the small ones get inlined anyway, harmlessly).
 ///
 /// # Safety
-/// The copies may only run where AVX2, FMA, POPCNT and BMI1/2 are available (inside a [`dispatch`]ed `Fused` path).
+/// The copies may only run where AVX2, FMA, POPCNT and BMI1/2 are available (inside a
+/// [`dispatch`]ed `Fused` path).
 macro_rules! hardware_copies {
     ($copy:ident, fn($($arg:ident: $ty:ty),*) -> $ret:ty, |$n:ident, $m:ident| $body:expr) => {
         #[cfg(target_arch = "x86_64")]
