@@ -99,7 +99,7 @@ impl ParametricActionModel for CartToTarget {
         1
     }
     fn create_data(&self) -> ParametricData {
-        ParametricData::new(2, 2, 1, 1)
+        ParametricData::for_model(self)
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         let c = &self.cart;

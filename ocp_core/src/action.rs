@@ -36,9 +36,30 @@ pub struct ActionData {
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
 }
 
+/// The sizes an [`ActionData`] is built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DataShape {
+    /// Size of a state point (`x`, `xnext`).
+    pub nx: usize,
+    /// Size of a state tangent vector (rows of `Fx`, `Fu`, `Lx`, `Lxx`, `Lxu`).
+    pub ndx: usize,
+    /// Number of controls (columns of `Fu`, `Lxu`; `Lu`, `Luu`).
+    pub nu: usize,
+}
+
+impl DataShape {
+    /// The sizes of `model`'s data.
+    pub fn of(model: &dyn ActionModel) -> Self {
+        let s = model.state();
+        Self { nx: s.nx(), ndx: s.ndx(), nu: model.nu() }
+    }
+}
+
 impl ActionData {
-    /// Zeroed buffers for a node with state sizes `(nx, ndx)` and `nu` controls.
-    pub fn new(nx: usize, ndx: usize, nu: usize) -> Self {
+    /// Zeroed buffers for the sizes `shape`, named so they cannot be swapped (the usual call is
+    /// [`Self::for_model`], which takes them from the model).
+    pub fn with_shape(shape: DataShape) -> Self {
+        let DataShape { nx, ndx, nu } = shape;
         Self {
             cost: 0.0,
             xnext: DVector::zeros(nx),
@@ -54,8 +75,7 @@ impl ActionData {
     }
     /// Buffers sized for `model`.
     pub fn for_model(model: &dyn ActionModel) -> Self {
-        let s = model.state();
-        Self::new(s.nx(), s.ndx(), model.nu())
+        Self::with_shape(DataShape::of(model))
     }
     /// Attaches a model-specific workspace.
     pub fn with_workspace<W: Any + Send + Sync>(mut self, w: W) -> Self {
@@ -66,20 +86,107 @@ impl ActionData {
     pub fn nu(&self) -> usize {
         self.lu.len()
     }
-    /// The first non-finite entry among the cost, `xnext` and all derivative blocks, named.
-    pub fn first_non_finite(&self) -> Option<&'static str> {
-        let blocks: [(&'static str, &[f64]); 9] = [
-            ("xnext", self.xnext.as_slice()),
-            ("Fx", self.fx.as_slice()),
-            ("Fu", self.fu.as_slice()),
-            ("Lx", self.lx.as_slice()),
-            ("Lu", self.lu.as_slice()),
-            ("Lxx", self.lxx.as_slice()),
-            ("Lxu", self.lxu.as_slice()),
-            ("Luu", self.luu.as_slice()),
-            ("cost", std::slice::from_ref(&self.cost)),
+    /// The first block among `xnext`, `Fx` … `Luu` and the cost holding a NaN or an infinity.
+    pub fn first_non_finite(&self) -> Option<DataBlock> {
+        DataBlock::ALL.into_iter().find(|&b| self.block(b).iter().any(|a| !a.is_finite()))
+    }
+    /// The entries of one block (column-major for the matrices).
+    pub fn block(&self, block: DataBlock) -> &[f64] {
+        match block {
+            DataBlock::Cost => std::slice::from_ref(&self.cost),
+            DataBlock::Xnext => self.xnext.as_slice(),
+            DataBlock::Fx => self.fx.as_slice(),
+            DataBlock::Fu => self.fu.as_slice(),
+            DataBlock::Lx => self.lx.as_slice(),
+            DataBlock::Lu => self.lu.as_slice(),
+            DataBlock::Lxx => self.lxx.as_slice(),
+            DataBlock::Lxu => self.lxu.as_slice(),
+            DataBlock::Luu => self.luu.as_slice(),
+        }
+    }
+    /// Checks that every buffer has the shape a model of sizes `shape` needs; the error names the
+    /// block, the model and `location`.
+    pub fn check_shape(&self, shape: DataShape, model: &str, location: Location) -> Result<()> {
+        let DataShape { nx, ndx, nu } = shape;
+        let shapes: [(DataBlock, Shape2, Shape2); 8] = [
+            (DataBlock::Xnext, (nx, 1), self.xnext.shape()),
+            (DataBlock::Fx, (ndx, ndx), self.fx.shape()),
+            (DataBlock::Fu, (ndx, nu), self.fu.shape()),
+            (DataBlock::Lx, (ndx, 1), self.lx.shape()),
+            (DataBlock::Lu, (nu, 1), self.lu.shape()),
+            (DataBlock::Lxx, (ndx, ndx), self.lxx.shape()),
+            (DataBlock::Lxu, (ndx, nu), self.lxu.shape()),
+            (DataBlock::Luu, (nu, nu), self.luu.shape()),
         ];
-        blocks.iter().find(|(_, v)| v.iter().any(|a| !a.is_finite())).map(|(n, _)| *n)
+        for (block, expected, found) in shapes {
+            if expected != found {
+                return Err(OcpError::DataShape { model: model.to_string(), location, block, expected, found });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Rows × columns of a block.
+pub(crate) type Shape2 = (usize, usize);
+
+/// The blocks of an [`ActionData`] that a model writes, for error messages and statuses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DataBlock {
+    /// `ℓ(x, u)`.
+    Cost,
+    /// `f(x, u)`.
+    Xnext,
+    /// `∂f/∂x`.
+    Fx,
+    /// `∂f/∂u`.
+    Fu,
+    /// `∂ℓ/∂x`.
+    Lx,
+    /// `∂ℓ/∂u`.
+    Lu,
+    /// `∂²ℓ/∂x²`.
+    Lxx,
+    /// `∂²ℓ/∂x∂u`.
+    Lxu,
+    /// `∂²ℓ/∂u²`.
+    Luu,
+}
+
+impl DataBlock {
+    /// Every block, values first.
+    pub const ALL: [DataBlock; 9] = [
+        DataBlock::Xnext,
+        DataBlock::Cost,
+        DataBlock::Fx,
+        DataBlock::Fu,
+        DataBlock::Lx,
+        DataBlock::Lu,
+        DataBlock::Lxx,
+        DataBlock::Lxu,
+        DataBlock::Luu,
+    ];
+    /// The values written by `calc` (the others are written by `calc_diff`).
+    pub const VALUES: [DataBlock; 2] = [DataBlock::Xnext, DataBlock::Cost];
+    /// The block's name as in the docs (`xnext`, `Fx`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            DataBlock::Cost => "cost",
+            DataBlock::Xnext => "xnext",
+            DataBlock::Fx => "Fx",
+            DataBlock::Fu => "Fu",
+            DataBlock::Lx => "Lx",
+            DataBlock::Lu => "Lu",
+            DataBlock::Lxx => "Lxx",
+            DataBlock::Lxu => "Lxu",
+            DataBlock::Luu => "Luu",
+        }
+    }
+}
+
+impl std::fmt::Display for DataBlock {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -107,7 +214,7 @@ pub struct ControlBounds {
 impl ControlBounds {
     /// Validated bounds: same size, no NaN, `lb ≤ ub` componentwise.
     pub fn new(lb: DVector<f64>, ub: DVector<f64>) -> Result<Self> {
-        let loc = Location::Item("the given bounds");
+        let loc = Location::Item("the control bounds");
         check_len("u_ub", loc.clone(), ub.as_slice(), lb.len())?;
         for i in 0..lb.len() {
             if lb[i].is_nan() || ub[i].is_nan() {
@@ -119,8 +226,13 @@ impl ControlBounds {
         }
         Ok(Self { lb, ub })
     }
-    /// `|u_i| ≤ limit` for all `nu` components.
+    /// `|u_i| ≤ limit` for all `nu` components (`limit ≥ 0`, `+∞` for unbounded).
     pub fn symmetric(nu: usize, limit: f64) -> Result<Self> {
+        if limit.is_nan() || limit < 0.0 {
+            return Err(OcpError::InvalidArgument(format!(
+                "ControlBounds::symmetric needs a limit ≥ 0 (|u_i| ≤ limit), got {limit}"
+            )));
+        }
         Self::new(DVector::from_element(nu, -limit), DVector::from_element(nu, limit))
     }
     /// Lower bounds.
@@ -174,8 +286,23 @@ pub trait ActionModel: Send + Sync {
     fn name(&self) -> &str {
         "action model"
     }
+    /// How many trailing tangent coordinates of the state are static parameters `p` (the
+    /// augmented state `y = (x, p)` of [`crate::HoldNode`] and [`crate::ParameterUpdateNode`]);
+    /// 0 for plain models. The derivative checker reports the parameter blocks (`Fp`, `Lp`,
+    /// `Lxp`, `Lpp`, `Lpu`) under their own names.
+    fn parameter_count(&self) -> usize {
+        0
+    }
     /// Allocates every buffer this model needs.
     fn create_data(&self) -> ActionData;
+    /// Checks that `data` fits this model: every block sized for `nx`, `ndx`, `nu` (models with
+    /// inner datas also check those). Called by [`crate::ShootingProblem`] on every node it
+    /// accepts and by the derivative checker, so a wrong `create_data` is an error, not a panic.
+    fn validate_data(&self, data: &ActionData, location: Location) -> Result<()> {
+        let s = self.state();
+        let shape = DataShape { nx: s.nx(), ndx: s.ndx(), nu: self.nu() };
+        data.check_shape(shape, self.name(), location)
+    }
     /// Evaluates `cost = ℓ(x, u)` and `xnext = f(x, u)`.
     fn calc(&self, data: &mut ActionData, x: &[f64], u: &[f64]);
     /// Evaluates `Fx, Fu, Lx, Lu, Lxx, Lxu, Luu` at `(x, u)`.

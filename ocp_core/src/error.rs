@@ -26,11 +26,23 @@ impl fmt::Display for Location {
     }
 }
 
+impl Location {
+    /// `what` placed at this location for a message: `x at running node 3`, `the initial state
+    /// x0`, `u_ub of the control bounds`.
+    fn subject(&self, what: &str) -> String {
+        match self {
+            Location::InitialState => "the initial state x0".to_string(),
+            Location::Node(_) | Location::Terminal => format!("{what} at {self}"),
+            Location::Item(name) => format!("{what} of {name}"),
+        }
+    }
+}
+
 /// Errors of the framework. Every variant names what was wrong and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OcpError {
     /// A vector or matrix has the wrong size.
-    #[error("{what} of {location} has size {found}, expected {expected}")]
+    #[error("{} has size {found}, expected {expected}", location.subject(what))]
     Dimension {
         /// What was measured (`"x"`, `"u"`, `"nx"`, …).
         what: &'static str,
@@ -41,8 +53,20 @@ pub enum OcpError {
         /// The size found.
         found: usize,
     },
+    /// A list has the wrong number of items (states, controls).
+    #[error("{location} holds {found} {what}, expected {expected}")]
+    Count {
+        /// What was counted (`"states"`, `"controls"`).
+        what: &'static str,
+        /// Where.
+        location: Location,
+        /// The expected count.
+        expected: usize,
+        /// The count found.
+        found: usize,
+    },
     /// A value is NaN or infinite.
-    #[error("{what} of {location} is not finite (entry {index} = {value})")]
+    #[error("{} is not finite (entry {index} = {value})", location.subject(what))]
     NonFinite {
         /// What was checked.
         what: &'static str,
@@ -57,7 +81,7 @@ pub enum OcpError {
     #[error("empty horizon: a shooting problem needs at least one running node")]
     EmptyHorizon,
     /// Lower bound above upper bound.
-    #[error("infeasible control bounds of {location}: u_lb[{index}] = {lb} > u_ub[{index}] = {ub}")]
+    #[error("{location}: the lower bound u_lb[{index}] = {lb} is above the upper bound u_ub[{index}] = {ub}")]
     InfeasibleBounds {
         /// Where.
         location: Location,
@@ -75,6 +99,42 @@ pub enum OcpError {
         index: usize,
         /// The horizon length.
         horizon: usize,
+    },
+    /// A data created by a model does not have the shapes the model needs.
+    #[error(
+        "the data of model `{model}` at {location} has {block} of shape {}×{}, expected {}×{} \
+         (create_data must size every buffer for the model's nx, ndx and nu)",
+        found.0, found.1, expected.0, expected.1
+    )]
+    DataShape {
+        /// The model's name.
+        model: String,
+        /// Where the model sits.
+        location: Location,
+        /// The mis-sized block.
+        block: crate::action::DataBlock,
+        /// Rows × columns the model needs.
+        expected: (usize, usize),
+        /// Rows × columns found.
+        found: (usize, usize),
+    },
+    /// A data created by a parametric model does not have the shapes the model needs.
+    #[error(
+        "the data of parametric model `{model}` at {location} has {block} of shape {}×{}, expected {}×{} \
+         (create_data must size every buffer for the model's nx, ndx, np and nu)",
+        found.0, found.1, expected.0, expected.1
+    )]
+    ParametricDataShape {
+        /// The model's name.
+        model: String,
+        /// Where the model sits.
+        location: Location,
+        /// The mis-sized block (`Fp`, `Lpu`, …).
+        block: &'static str,
+        /// Rows × columns the model needs.
+        expected: (usize, usize),
+        /// Rows × columns found.
+        found: (usize, usize),
     },
     /// Any other invalid argument, with an explanation.
     #[error("invalid argument: {0}")]

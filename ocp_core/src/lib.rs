@@ -31,12 +31,13 @@ pub mod problem;
 pub mod simd;
 pub mod state;
 
-pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds};
+pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds, DataBlock, DataShape};
 pub use check::{check_action_model, check_state, check_terminal_model, BlockReport, CheckOptions, CheckReport};
 pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{
-    HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData, SharedCost,
+    HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData,
+    ParametricShape, SharedCost,
 };
 pub use problem::{Node, ShootingProblem};
 pub use state::{ProductState, StateManifold, VectorState};

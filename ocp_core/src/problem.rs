@@ -3,7 +3,7 @@
 //! `J(xs, us) = Σ_{k<T} ℓ_k(x_k, u_k) + ℓ_T(x_T)` subject to `x_{k+1} = f_k(x_k, u_k)`.
 
 use crate::action::{check_point, ActionData, ActionModel};
-use crate::error::{check_len, check_vector, Location, OcpError, Result};
+use crate::error::{check_finite, check_len, check_vector, Location, OcpError, Result};
 use crate::linalg::DVector;
 use crate::state::StateManifold;
 use rayon::prelude::*;
@@ -62,9 +62,17 @@ fn validate_model(model: &dyn ActionModel, location: Location, nx: usize, ndx: u
     Ok(())
 }
 
+/// [`validate_model`] and both datas of the node against its model.
+fn validate_node(node: &Node, location: Location, nx: usize, ndx: usize) -> Result<()> {
+    validate_model(node.model.as_ref(), location.clone(), nx, ndx)?;
+    node.model.validate_data(&node.data, location.clone())?;
+    node.model.validate_data(&node.trial, location)
+}
+
 impl ShootingProblem {
     /// Builds a problem, checking that every node shares the terminal node's state sizes, that
-    /// `x0` has `nx` finite entries and that the horizon is not empty.
+    /// every data a model creates fits the model ([`ActionModel::validate_data`]), that `x0` has
+    /// `nx` finite entries and that the horizon is not empty.
     pub fn new(x0: DVector<f64>, running: Vec<Arc<dyn ActionModel>>, terminal: Arc<dyn ActionModel>) -> Result<Self> {
         if running.is_empty() {
             return Err(OcpError::EmptyHorizon);
@@ -73,21 +81,16 @@ impl ShootingProblem {
         if ndx == 0 {
             return Err(OcpError::InvalidArgument("the state manifold has no dimensions (ndx = 0)".into()));
         }
-        validate_model(terminal.as_ref(), Location::Terminal, nx, ndx)?;
-        for (k, m) in running.iter().enumerate() {
-            validate_model(m.as_ref(), Location::Node(k), nx, ndx)?;
-        }
         check_vector("x0", Location::InitialState, x0.as_slice(), nx)?;
-        Ok(Self {
-            x0,
-            nx,
-            ndx,
-            nodes: running.into_iter().map(Node::new).collect(),
-            terminal: Node::new(terminal),
-            threads: 1,
-            pool: None,
-            shifts: 0,
-        })
+        let terminal = Node::new(terminal);
+        validate_node(&terminal, Location::Terminal, nx, ndx)?;
+        let mut nodes = VecDeque::with_capacity(running.len());
+        for (k, m) in running.into_iter().enumerate() {
+            let node = Node::new(m);
+            validate_node(&node, Location::Node(k), nx, ndx)?;
+            nodes.push_back(node);
+        }
+        Ok(Self { x0, nx, ndx, nodes, terminal, threads: 1, pool: None, shifts: 0 })
     }
 
     /// Number of running nodes `T`.
@@ -179,8 +182,8 @@ impl ShootingProblem {
     pub fn check_trajectory(&self, xs: &[DVector<f64>], us: &[DVector<f64>]) -> Result<()> {
         self.check_controls(us)?;
         if xs.len() != self.horizon() + 1 {
-            return Err(OcpError::Dimension {
-                what: "number of states",
+            return Err(OcpError::Count {
+                what: "states",
                 location: Location::Item("the trajectory xs"),
                 expected: self.horizon() + 1,
                 found: xs.len(),
@@ -196,8 +199,8 @@ impl ShootingProblem {
     /// Checks `T` controls of each node's size, all finite.
     pub fn check_controls(&self, us: &[DVector<f64>]) -> Result<()> {
         if us.len() != self.horizon() {
-            return Err(OcpError::Dimension {
-                what: "number of controls",
+            return Err(OcpError::Count {
+                what: "controls",
                 location: Location::Item("the trajectory us"),
                 expected: self.horizon(),
                 found: us.len(),
@@ -269,12 +272,14 @@ impl ShootingProblem {
         self.nodes.iter().map(|n| n.data.cost).sum::<f64>() + self.terminal.data.cost
     }
 
-    /// Simulates `x_{k+1} = f_k(x_k, u_k)` from `x0` into `xs` (evaluating every node).
+    /// Simulates `x_{k+1} = f_k(x_k, u_k)` from `x0` into `xs` (evaluating every node). A
+    /// non-finite `x_{k+1}` or cost is an [`OcpError::NonFinite`] naming the node; `xs` then holds
+    /// the states up to it.
     pub fn rollout(&mut self, us: &[DVector<f64>], xs: &mut [DVector<f64>]) -> Result<()> {
         self.check_controls(us)?;
         if xs.len() != self.horizon() + 1 {
-            return Err(OcpError::Dimension {
-                what: "number of states",
+            return Err(OcpError::Count {
+                what: "states",
                 location: Location::Item("the rollout buffer xs"),
                 expected: self.horizon() + 1,
                 found: xs.len(),
@@ -287,6 +292,8 @@ impl ShootingProblem {
         for k in 0..self.horizon() {
             let n = &mut self.nodes[k];
             n.model.calc(&mut n.data, xs[k].as_slice(), us[k].as_slice());
+            check_finite("xnext", Location::Node(k), n.data.xnext.as_slice())?;
+            check_finite("cost", Location::Node(k), std::slice::from_ref(&n.data.cost))?;
             xs[k + 1].copy_from(&n.data.xnext);
         }
         Ok(())
@@ -330,14 +337,16 @@ impl ShootingProblem {
         if k >= self.horizon() {
             return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
         }
-        validate_model(model.as_ref(), Location::Node(k), self.nx, self.ndx)?;
-        self.nodes[k] = Node::new(model);
+        let node = Node::new(model);
+        validate_node(&node, Location::Node(k), self.nx, self.ndx)?;
+        self.nodes[k] = node;
         Ok(())
     }
     /// Replaces the terminal model (creates its datas).
     pub fn replace_terminal(&mut self, model: Arc<dyn ActionModel>) -> Result<()> {
-        validate_model(model.as_ref(), Location::Terminal, self.nx, self.ndx)?;
-        self.terminal = Node::new(model);
+        let node = Node::new(model);
+        validate_node(&node, Location::Terminal, self.nx, self.ndx)?;
+        self.terminal = node;
         Ok(())
     }
 
@@ -346,9 +355,15 @@ impl ShootingProblem {
     pub fn circular_append(&mut self, model: Arc<dyn ActionModel>) -> Result<()> {
         let k = self.horizon();
         validate_model(model.as_ref(), Location::Node(k - 1), self.nx, self.ndx)?;
+        let fresh = if Arc::ptr_eq(&self.nodes[0].model, &model) {
+            None
+        } else {
+            let node = Node::new(model);
+            validate_node(&node, Location::Node(k - 1), self.nx, self.ndx)?;
+            Some(node)
+        };
         let old = self.nodes.pop_front().expect("horizon is never empty");
-        let node = if Arc::ptr_eq(&old.model, &model) { old } else { Node::new(model) };
-        self.nodes.push_back(node);
+        self.nodes.push_back(fresh.unwrap_or(old));
         self.shifts += 1;
         Ok(())
     }
@@ -356,7 +371,7 @@ impl ShootingProblem {
     /// so its datas can be recycled.
     pub fn circular_append_node(&mut self, node: Node) -> Result<Node> {
         let k = self.horizon();
-        validate_model(node.model.as_ref(), Location::Node(k - 1), self.nx, self.ndx)?;
+        validate_node(&node, Location::Node(k - 1), self.nx, self.ndx)?;
         let old = self.nodes.pop_front().expect("horizon is never empty");
         self.nodes.push_back(node);
         self.shifts += 1;
@@ -375,7 +390,7 @@ impl ShootingProblem {
     }
     /// Appends a running node prepared beforehand ([`Node::new`]); the horizon grows by one.
     pub fn push_back_node(&mut self, node: Node) -> Result<()> {
-        validate_model(node.model.as_ref(), Location::Node(self.horizon()), self.nx, self.ndx)?;
+        validate_node(&node, Location::Node(self.horizon()), self.nx, self.ndx)?;
         self.nodes.push_back(node);
         Ok(())
     }
@@ -392,7 +407,7 @@ impl ShootingProblem {
         if k >= self.horizon() {
             return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
         }
-        validate_model(node.model.as_ref(), Location::Node(k), self.nx, self.ndx)?;
+        validate_node(&node, Location::Node(k), self.nx, self.ndx)?;
         Ok(std::mem::replace(&mut self.nodes[k], node))
     }
 
@@ -402,7 +417,7 @@ impl ShootingProblem {
         if k > self.horizon() {
             return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
         }
-        validate_model(node.model.as_ref(), Location::Node(k), self.nx, self.ndx)?;
+        validate_node(&node, Location::Node(k), self.nx, self.ndx)?;
         self.nodes.insert(k, node);
         Ok(())
     }

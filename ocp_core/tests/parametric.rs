@@ -176,7 +176,7 @@ impl ParametricActionModel for NoParamToy {
         "parameter-free toy"
     }
     fn create_data(&self) -> ParametricData {
-        let mut d = ParametricData::new(2, 2, 0, 1);
+        let mut d = ParametricData::with_shape(ParametricShape { nx: 2, ndx: 2, np: 0, nu: 1 });
         // x⁺₀ = x₀ + 0.1 x₁ (constant row), x⁺₁ = x₁ + 0.1 (u − x₀²)
         d.fx[(0, 0)] = 1.0;
         d.fx[(0, 1)] = 0.1;

@@ -121,35 +121,35 @@ fn bad_input_returns_typed_errors_with_clear_messages() {
     assert!(e.to_string().contains("empty horizon"));
 
     let e = ShootingProblem::new(DVector::from_vec(vec![0.0, f64::NAN]), vec![m.clone()], m.clone()).err().unwrap();
-    assert_eq!(e.to_string(), "x0 of the initial state x0 is not finite (entry 1 = NaN)");
+    assert_eq!(e.to_string(), "the initial state x0 is not finite (entry 1 = NaN)");
 
     let e = ShootingProblem::new(DVector::zeros(3), vec![m.clone()], m.clone()).err().unwrap();
-    assert_eq!(e.to_string(), "x0 of the initial state x0 has size 3, expected 2");
+    assert_eq!(e.to_string(), "the initial state x0 has size 3, expected 2");
 
     let e =
         ShootingProblem::new(x0.clone(), vec![m.clone(), Arc::new(WrongState), m.clone()], m.clone()).err().unwrap();
-    assert_eq!(e.to_string(), "state nx of running node 1 has size 3, expected 2");
+    assert_eq!(e.to_string(), "state nx at running node 1 has size 3, expected 2");
 
     let e = ControlBounds::new(DVector::from_vec(vec![0.0, 2.0]), DVector::from_vec(vec![1.0, 1.0])).unwrap_err();
-    assert_eq!(e.to_string(), "infeasible control bounds of the given bounds: u_lb[1] = 2 > u_ub[1] = 1");
+    assert_eq!(e.to_string(), "the control bounds: the lower bound u_lb[1] = 2 is above the upper bound u_ub[1] = 1");
 
     let mut bad = Pendulumish::new();
     bad.bounds = Some(ControlBounds::symmetric(3, 1.0).unwrap());
     let e = ShootingProblem::new(x0.clone(), vec![m.clone(), Arc::new(bad)], m.clone()).err().unwrap();
-    assert_eq!(e.to_string(), "control bounds of running node 1 has size 3, expected 2");
+    assert_eq!(e.to_string(), "control bounds at running node 1 has size 3, expected 2");
 
     let mut pb = problem(3);
     let us = vec![DVector::zeros(2), DVector::zeros(1), DVector::zeros(2)];
     let e = pb.rollout_vec(&us).unwrap_err();
-    assert_eq!(e.to_string(), "u of running node 1 has size 1, expected 2");
+    assert_eq!(e.to_string(), "u at running node 1 has size 1, expected 2");
     let e = pb.calc(&[DVector::zeros(2)], &pb.zero_controls()).unwrap_err();
-    assert!(e.to_string().contains("number of states of the trajectory xs has size 1, expected 4"));
+    assert!(e.to_string().contains("the trajectory xs holds 1 states, expected 4"));
     let e = pb.set_x0(&[f64::INFINITY, 0.0]).unwrap_err();
     assert!(e.to_string().contains("not finite"));
     assert_eq!(pb.replace_node(7, m.clone()).unwrap_err(), OcpError::NodeOutOfRange { index: 7, horizon: 3 });
     assert!(pb.set_threads(0).is_err());
     let e = pb.circular_append(Arc::new(WrongState)).unwrap_err();
-    assert_eq!(e.to_string(), "state nx of running node 2 has size 3, expected 2");
+    assert_eq!(e.to_string(), "state nx at running node 2 has size 3, expected 2");
     assert_eq!(pb.horizon(), 3);
 }
 
@@ -177,7 +177,7 @@ fn nodes_can_be_popped_pushed_and_swapped_without_touching_others() {
         OcpError::NodeOutOfRange { index: 9, horizon: 3 }
     );
     let e = pb.push_back_node(Node::new(Arc::new(WrongState))).unwrap_err();
-    assert_eq!(e.to_string(), "state nx of running node 3 has size 3, expected 2");
+    assert_eq!(e.to_string(), "state nx at running node 3 has size 3, expected 2");
     pb.insert_node(1, Node::new(other.clone())).unwrap();
     assert!(Arc::ptr_eq(pb.running_model(1), &other));
     assert_eq!(pb.horizon(), 4);

@@ -115,7 +115,7 @@ fn barrier_with_lb_above_ub_is_infeasible() {
     );
     let msg = err.to_string();
     assert!(
-        msg.contains("the quadratic barrier activation") && msg.contains("[1] = 2 > ") && msg.contains("= 1"),
+        msg == "the quadratic barrier activation: the lower bound u_lb[1] = 2 is above the upper bound u_ub[1] = 1",
         "{msg}"
     );
     let err = QuadraticBarrierActivation::new(DVector::zeros(2), DVector::zeros(3)).unwrap_err();

@@ -34,15 +34,17 @@ pub fn check_action_model(
     u: &[f64],
     options: &CheckOptions,
 ) -> Result<CheckReport> {
+    options.validate()?;
     check_point(model, Location::Item("the checked point"), x, Some(u))?;
-    Ok(check(model, x, Some(u), options))
+    check(model, x, Some(u), options)
 }
 
 /// Checks `Lx` (and `Lxx`) of a model used as a terminal node (`calc_terminal`,
 /// `calc_diff_terminal`) at `x`.
 pub fn check_terminal_model(model: &dyn ActionModel, x: &[f64], options: &CheckOptions) -> Result<CheckReport> {
+    options.validate()?;
     check_point(model, Location::Item("the checked point"), x, None)?;
-    Ok(check(model, x, None, options))
+    check(model, x, None, options)
 }
 
 fn eval(model: &dyn ActionModel, d: &mut ActionData, x: &[f64], u: Option<&[f64]>, diff: bool) {
@@ -83,13 +85,74 @@ fn combined_evaluation(model: &dyn ActionModel, d0: &ActionData, x: &[f64], u: &
     BlockReport::compare("calc_and_diff", want.len(), 1, &got, &want, tol)
 }
 
-fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptions) -> CheckReport {
+/// The parts of a block split at the parameters: rows `[..n_x | n_x..]`, columns likewise, each
+/// part with its name (`None` for a dimension that is not split).
+struct Split {
+    /// Tangent coordinates of `x` (the rest are parameters).
+    n_x: usize,
+    /// Number of parameters.
+    np: usize,
+}
+
+impl Split {
+    /// Compares `analytic` with `numeric` (`rows × cols`), as one block `names[0]` without
+    /// parameters, else as the parts named in `names` (`[xx, xp, px, pp]` for a split of rows and
+    /// columns, `[x, p]` for one split); each part's tolerance from its own scale.
+    fn compare(
+        &self,
+        names: &[&str],
+        (rows, cols): (usize, usize),
+        (split_rows, split_cols): (bool, bool),
+        analytic: &[f64],
+        numeric: &[f64],
+        tol: impl Fn(&[f64]) -> f64,
+    ) -> Vec<BlockReport> {
+        if self.np == 0 || !(split_rows || split_cols) {
+            return vec![BlockReport::compare(names[0], rows, cols, analytic, numeric, tol(analytic))];
+        }
+        let ranges = |split: bool, n: usize| {
+            if split {
+                vec![0..self.n_x, self.n_x..n]
+            } else {
+                std::iter::once(0..n).collect()
+            }
+        };
+        let (row_parts, col_parts) = (ranges(split_rows, rows), ranges(split_cols, cols));
+        let mut out = Vec::new();
+        let mut name = names.iter();
+        for rr in &row_parts {
+            for cr in &col_parts {
+                let take = |m: &[f64]| -> Vec<f64> {
+                    cr.clone().flat_map(|j| rr.clone().map(move |i| m[j * rows + i])).collect()
+                };
+                let (a, n) = (take(analytic), take(numeric));
+                let label = name.next().expect("a name for every part");
+                out.push(BlockReport::compare(label, rr.len(), cr.len(), &a, &n, tol(&a)));
+            }
+        }
+        out
+    }
+}
+
+fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptions) -> Result<CheckReport> {
     let state = model.state().clone();
     let (nx, ndx) = (state.nx(), state.ndx());
     let nu = if u.is_some() { model.nu() } else { 0 };
+    let np = model.parameter_count();
+    if np > ndx {
+        return Err(crate::error::OcpError::InvalidArgument(format!(
+            "model `{}` reports {np} parameters but its state has only {ndx} tangent coordinates",
+            model.name()
+        )));
+    }
+    let split = Split { n_x: ndx - np, np };
     let mut d0 = model.create_data();
     let mut dp = model.create_data();
     let mut dm = model.create_data();
+    let here = Location::Item("the derivative check");
+    for d in [&d0, &dp, &dm] {
+        model.validate_data(d, here.clone())?;
+    }
     eval(model, &mut d0, x, u, true);
 
     let hx = opt.step * inf_norm(x).max(1.0);
@@ -170,13 +233,13 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
                 }
             }
         }
-        let t = tol(hx, d0.fx.as_slice(), f_scale_x);
-        blocks.push(BlockReport::compare("Fx", ndx, ndx, d0.fx.as_slice(), est.fx.as_slice(), t));
+        let t = |b: &[f64]| tol(hx, b, f_scale_x);
+        blocks.extend(split.compare(&["Fx", "Fp"], (ndx, ndx), (false, true), d0.fx.as_slice(), est.fx.as_slice(), t));
         let t = tol(hu, d0.fu.as_slice(), f_scale_u);
         blocks.push(BlockReport::compare("Fu", ndx, nu, d0.fu.as_slice(), est.fu.as_slice(), t));
     }
-    let t = tol(hx, d0.lx.as_slice(), cost_scale);
-    blocks.push(BlockReport::compare("Lx", ndx, 1, d0.lx.as_slice(), est.lx.as_slice(), t));
+    let t = |b: &[f64]| tol(hx, b, cost_scale);
+    blocks.extend(split.compare(&["Lx", "Lp"], (ndx, 1), (true, false), d0.lx.as_slice(), est.lx.as_slice(), t));
     if let Some(u) = u {
         let hu = opt.step * inf_norm(u).max(1.0);
         let t = tol(hu, d0.lu.as_slice(), cost_scale);
@@ -184,12 +247,14 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
     }
     if opt.check_hessians {
         let g_scale = inf_norm(d0.lx.as_slice());
-        let t = tol(hx, d0.lxx.as_slice(), g_scale);
-        blocks.push(BlockReport::compare("Lxx", ndx, ndx, d0.lxx.as_slice(), est.lxx.as_slice(), t));
+        let t = |b: &[f64]| tol(hx, b, g_scale);
+        let names = ["Lxx", "Lxp", "Lpx", "Lpp"];
+        blocks.extend(split.compare(&names, (ndx, ndx), (true, true), d0.lxx.as_slice(), est.lxx.as_slice(), t));
         if let Some(u) = u {
             let hu = opt.step * inf_norm(u).max(1.0);
-            let t = tol(hu, d0.lxu.as_slice(), g_scale);
-            blocks.push(BlockReport::compare("Lxu", ndx, nu, d0.lxu.as_slice(), est.lxu.as_slice(), t));
+            let t = |b: &[f64]| tol(hu, b, g_scale);
+            let (a, n) = (d0.lxu.as_slice(), est.lxu.as_slice());
+            blocks.extend(split.compare(&["Lxu", "Lpu"], (ndx, nu), (true, false), a, n, t));
             let t = tol(hu, d0.luu.as_slice(), inf_norm(d0.lu.as_slice()));
             blocks.push(BlockReport::compare("Luu", nu, nu, d0.luu.as_slice(), est.luu.as_slice(), t));
         }
@@ -198,5 +263,5 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
         blocks.push(combined_evaluation(model, &d0, x, u));
     }
     let subject = if u.is_some() { model.name().to_string() } else { format!("{} (terminal)", model.name()) };
-    CheckReport { subject, blocks }
+    Ok(CheckReport { subject, blocks })
 }

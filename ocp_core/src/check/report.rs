@@ -21,6 +21,19 @@ pub struct BlockReport {
     pub numeric: f64,
     /// Tolerance on the absolute error.
     pub tolerance: f64,
+    /// The first entry whose analytic or numeric value is NaN or infinite (the block fails).
+    pub non_finite: Option<NonFiniteEntry>,
+}
+
+/// An entry of a checked block that is not a finite number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonFiniteEntry {
+    /// (row, column) in the block.
+    pub entry: (usize, usize),
+    /// The analytic value there.
+    pub analytic: f64,
+    /// The finite-difference value there.
+    pub numeric: f64,
 }
 
 impl BlockReport {
@@ -35,13 +48,18 @@ impl BlockReport {
             analytic: analytic.first().copied().unwrap_or(0.0),
             numeric: numeric.first().copied().unwrap_or(0.0),
             tolerance,
+            non_finite: None,
         };
+        let at = |k: usize| (k % rows.max(1), k / rows.max(1));
         for (k, (a, n)) in analytic.iter().zip(numeric).enumerate() {
+            if r.non_finite.is_none() && !(a.is_finite() && n.is_finite()) {
+                r.non_finite = Some(NonFiniteEntry { entry: at(k), analytic: *a, numeric: *n });
+            }
             let e = (a - n).abs();
             let e = if e.is_nan() { f64::INFINITY } else { e };
             if e > r.max_abs_error {
                 r.max_abs_error = e;
-                r.worst = (k % rows.max(1), k / rows.max(1));
+                r.worst = at(k);
                 r.analytic = *a;
                 r.numeric = *n;
             }
@@ -49,9 +67,9 @@ impl BlockReport {
         }
         r
     }
-    /// True when the largest error is within the tolerance.
+    /// True when every entry is finite and the largest error is within the (finite) tolerance.
     pub fn passed(&self) -> bool {
-        self.max_abs_error <= self.tolerance
+        self.non_finite.is_none() && self.tolerance.is_finite() && self.max_abs_error <= self.tolerance
     }
 }
 
@@ -95,6 +113,19 @@ impl fmt::Display for CheckReport {
             "block", "shape", "max abs", "max rel", "tolerance", "worst", "analytic", "numeric"
         )?;
         for b in &self.blocks {
+            if let Some(e) = b.non_finite {
+                writeln!(
+                    f,
+                    "{:<20} {:>7} FAILED: entry ({},{}) is not finite (analytic {:e}, numeric {:e})",
+                    b.name,
+                    format!("{}x{}", b.shape.0, b.shape.1),
+                    e.entry.0,
+                    e.entry.1,
+                    e.analytic,
+                    e.numeric
+                )?;
+                continue;
+            }
             writeln!(
                 f,
                 "{:<20} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>9} {:>13.6e} {:>13.6e}  {}",

@@ -1,5 +1,8 @@
 //! Buffers of a parametric model.
 
+use super::ParametricActionModel;
+use crate::action::Shape2;
+use crate::error::{Location, OcpError, Result};
 use crate::linalg::{DMatrix, DVector};
 use std::any::Any;
 
@@ -39,9 +42,35 @@ pub struct ParametricData {
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
 }
 
+/// The sizes a [`ParametricData`] is built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParametricShape {
+    /// Size of a point `x` of the base manifold (without the parameters).
+    pub nx: usize,
+    /// Size of its tangent vectors.
+    pub ndx: usize,
+    /// Number of parameters `p`.
+    pub np: usize,
+    /// Number of controls.
+    pub nu: usize,
+}
+
+impl ParametricShape {
+    /// The sizes of `model`'s data.
+    pub fn of(model: &dyn ParametricActionModel) -> Self {
+        let s = model.state();
+        Self { nx: s.nx(), ndx: s.ndx(), np: model.np(), nu: model.nu() }
+    }
+}
+
 impl ParametricData {
-    /// Zeroed buffers.
-    pub fn new(nx: usize, ndx: usize, np: usize, nu: usize) -> Self {
+    /// Zeroed buffers sized for `model`.
+    pub fn for_model(model: &dyn ParametricActionModel) -> Self {
+        Self::with_shape(ParametricShape::of(model))
+    }
+    /// Zeroed buffers for the sizes `shape`, named so they cannot be swapped.
+    pub fn with_shape(shape: ParametricShape) -> Self {
+        let ParametricShape { nx, ndx, np, nu } = shape;
         Self {
             cost: 0.0,
             xnext: DVector::zeros(nx),
@@ -59,6 +88,39 @@ impl ParametricData {
             luu: DMatrix::zeros(nu, nu),
             workspace: None,
         }
+    }
+    /// Checks every block against `shape`; the error names the block (`Fp`, `Lpu`, …), the model
+    /// and `location`.
+    pub fn check_shape(&self, shape: ParametricShape, model: &str, location: Location) -> Result<()> {
+        let ParametricShape { nx, ndx, np, nu } = shape;
+        let shapes: [(&'static str, Shape2, Shape2); 14] = [
+            ("xnext", (nx, 1), self.xnext.shape()),
+            ("Fx", (ndx, ndx), self.fx.shape()),
+            ("Fp", (ndx, np), self.fp.shape()),
+            ("Fu", (ndx, nu), self.fu.shape()),
+            ("Lx", (ndx, 1), self.lx.shape()),
+            ("Lp", (np, 1), self.lp.shape()),
+            ("Lu", (nu, 1), self.lu.shape()),
+            ("Lxx", (ndx, ndx), self.lxx.shape()),
+            ("Lxp", (ndx, np), self.lxp.shape()),
+            ("Lxu", (ndx, nu), self.lxu.shape()),
+            ("Lpp", (np, np), self.lpp.shape()),
+            ("Lpu", (np, nu), self.lpu.shape()),
+            ("Luu", (nu, nu), self.luu.shape()),
+            ("cost", (1, 1), (1, 1)),
+        ];
+        for (block, expected, found) in shapes {
+            if expected != found {
+                return Err(OcpError::ParametricDataShape {
+                    model: model.to_string(),
+                    location,
+                    block,
+                    expected,
+                    found,
+                });
+            }
+        }
+        Ok(())
     }
     /// Zeroes every cost derivative block (`Lx, Lp, Lu, Lxx, Lxp, Lxu, Lpp, Lpu, Luu`), for models
     /// that accumulate several cost terms.

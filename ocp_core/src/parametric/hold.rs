@@ -1,7 +1,8 @@
 //! The hold node: parameters constant, dynamics and cost parametrised by them.
 
-use super::{ParametricActionModel, ParametricData};
-use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
+use super::{ParametricActionModel, ParametricData, ParametricShape};
+use crate::action::{workspace, ActionData, ActionModel, ControlBounds, DataShape};
+use crate::error::{Location, OcpError, Result};
 use crate::linalg::{copy_block, copy_block_transposed};
 use crate::state::{ProductState, StateManifold};
 use std::sync::Arc;
@@ -111,6 +112,35 @@ impl ActionModel for HoldNode {
     }
     fn name(&self) -> &str {
         self.model.name()
+    }
+    fn parameter_count(&self) -> usize {
+        self.model.np()
+    }
+    fn validate_data(&self, data: &ActionData, location: Location) -> Result<()> {
+        data.check_shape(DataShape::of(self), self.name(), location.clone())?;
+        let inner = data.workspace.as_ref().and_then(|w| w.downcast_ref::<HoldWorkspace>()).ok_or_else(|| {
+            OcpError::InvalidArgument(format!(
+                "the data of hold node `{}` at {location} has no inner data",
+                self.name()
+            ))
+        })?;
+        // with np = 0 the inner derivative blocks live in the outer data (exchanged)
+        let shape = ParametricShape::of(self.model.as_ref());
+        let d = &inner.inner;
+        if self.direct() {
+            let want = (shape.nx, 1);
+            if d.xnext.shape() != want {
+                return Err(OcpError::ParametricDataShape {
+                    model: self.name().to_string(),
+                    location,
+                    block: "xnext",
+                    expected: want,
+                    found: d.xnext.shape(),
+                });
+            }
+            return Ok(());
+        }
+        d.check_shape(shape, self.name(), location)
     }
     fn create_data(&self) -> ActionData {
         let mut data = ActionData::for_model(self).with_workspace(HoldWorkspace { inner: self.model.create_data() });

@@ -14,7 +14,7 @@ mod hold;
 mod shared;
 mod update;
 
-pub use data::ParametricData;
+pub use data::{ParametricData, ParametricShape};
 pub use hold::HoldNode;
 pub use shared::SharedCost;
 pub use update::{ParameterUpdate, ParameterUpdateNode};

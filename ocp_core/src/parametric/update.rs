@@ -1,6 +1,6 @@
 //! The parameter-update node: the state is held, the parameters change by the control.
 
-use super::{ParametricCost, ParametricData};
+use super::{ParametricCost, ParametricData, ParametricShape};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
 use crate::error::{Location, OcpError, Result};
 use crate::linalg::{copy_block, copy_block_transposed, DMatrix};
@@ -116,10 +116,14 @@ impl ActionModel for ParameterUpdateNode {
     fn name(&self) -> &str {
         "parameter update"
     }
+    fn parameter_count(&self) -> usize {
+        self.np
+    }
     fn create_data(&self) -> ActionData {
         let (nx, ndx) = (self.base.nx(), self.base.ndx());
-        let mut data = ActionData::for_model(self)
-            .with_workspace(UpdateWorkspace { cost: ParametricData::new(nx, ndx, self.np, self.nu) });
+        let mut data = ActionData::for_model(self).with_workspace(UpdateWorkspace {
+            cost: ParametricData::with_shape(ParametricShape { nx, ndx, np: self.np, nu: self.nu }),
+        });
         data.fx.fill_with_identity();
         match &self.update {
             ParameterUpdate::Additive(s) => data.fu.view_mut((ndx, 0), (self.np, self.nu)).copy_from(s),

@@ -90,7 +90,7 @@ impl ParametricActionModel for ParamToy {
         "parametric toy"
     }
     fn create_data(&self) -> ParametricData {
-        ParametricData::new(2, 2, 2, 1)
+        ParametricData::for_model(self)
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         d.xnext[0] = x[0] + self.dt * p[0] * x[1];

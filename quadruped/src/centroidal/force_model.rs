@@ -391,7 +391,7 @@ impl ParametricActionModel for ForceModel {
         "centroidal force node"
     }
     fn create_data(&self) -> ParametricData {
-        ParametricData::new(12, 12, self.layout.np(), 12)
+        ParametricData::for_model(self)
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
         let st = self.read();
