@@ -1,7 +1,7 @@
 //! Dense KKT reference: the whole-trajectory Newton step of the multiple-shooting problem.
 
 use crate::callback::{Callback, IterationInfo};
-use crate::solver::{SolveStatus, Solver};
+use crate::solver::{NonFiniteQuantity, SolveStatus, Solver};
 use ocp_core::{DMatrix, DVector, OcpError, Result, ShootingProblem};
 
 /// Newton's method on the multiple-shooting problem with one dense linear solve per iteration:
@@ -131,7 +131,7 @@ impl Solver for KktSolver {
                 grad: step,
                 preg: 0.0,
                 step: 1.0,
-                ffeas: self.fs.iter().map(|f| f.amax()).fold(0.0, f64::max),
+                ffeas: crate::finite::max_abs_all(self.fs.iter().map(|f| f.as_slice())),
                 dv_exp: 0.0,
                 dv: 0.0,
                 accepted: true,
@@ -140,7 +140,9 @@ impl Solver for KktSolver {
                 c.on_iteration(&info);
             }
             if !step.is_finite() {
-                return Ok(SolveStatus::NonFinite { node: t_end });
+                let named = crate::finite::non_finite_value(&self.problem)
+                    .or_else(|| crate::finite::non_finite_block(&self.problem, t_end));
+                return Ok(named.unwrap_or(SolveStatus::NonFinite { node: t_end, quantity: NonFiniteQuantity::Step }));
             }
             if step < self.th_stop {
                 self.cost = self.problem.calc(&self.xs, &self.us)?;

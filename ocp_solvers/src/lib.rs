@@ -16,6 +16,7 @@
 mod box_qp;
 mod callback;
 mod ddp;
+mod finite;
 mod kernels;
 mod kkt;
 mod options;
@@ -26,4 +27,4 @@ pub use callback::{format_row, Callback, IterationInfo, SolverLog, VerboseCallba
 pub use ddp::{DdpSolver, SolverKind};
 pub use kkt::KktSolver;
 pub use options::SolverOptions;
-pub use solver::{SolveStatus, Solver};
+pub use solver::{NonFiniteQuantity, SolveStatus, Solver};

@@ -1,7 +1,8 @@
 //! The solver interface shared by every algorithm.
 
 use crate::callback::Callback;
-use ocp_core::{DMatrix, DVector, Result, ShootingProblem};
+use ocp_core::{DMatrix, DVector, DataBlock, Result, ShootingProblem};
+use std::fmt;
 
 /// Why a solve stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,12 +13,41 @@ pub enum SolveStatus {
     MaxIterations,
     /// The regularisation reached its maximum: no acceptable descent step could be found.
     RegularizationLimit,
-    /// The model produced NaN/inf at the current iterate (cost or derivatives) at `node`
-    /// (`node == T` is the terminal node); the iterate is the last finite one.
+    /// A NaN or an infinity appeared at `node` (`node == T` is the terminal node): `quantity`
+    /// says which. The returned iterate is the last finite one, and the solver can be used again.
     NonFinite {
-        /// Node whose values were not finite.
+        /// Node whose values were not finite (`T` for the terminal node).
         node: usize,
+        /// What was not finite.
+        quantity: NonFiniteQuantity,
     },
+}
+
+/// What was not finite in a [`SolveStatus::NonFinite`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NonFiniteQuantity {
+    /// A block the model wrote at the current iterate (`calc` or `calc_diff`).
+    Model(DataBlock),
+    /// A block the model wrote at a line-search trial point; every step length tried gave a
+    /// non-finite value (a single failing trial only shortens the step, as in Crocoddyl).
+    Trial(DataBlock),
+    /// The value function or the gains of the backward pass overflowed although the model's
+    /// blocks were finite.
+    ValueFunction,
+    /// The dense Newton step of the [`crate::KktSolver`] overflowed although the model's blocks
+    /// were finite.
+    Step,
+}
+
+impl fmt::Display for NonFiniteQuantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NonFiniteQuantity::Model(b) => write!(f, "{b} at the iterate"),
+            NonFiniteQuantity::Trial(b) => write!(f, "{b} at every line-search trial"),
+            NonFiniteQuantity::ValueFunction => write!(f, "the value function (overflow)"),
+            NonFiniteQuantity::Step => write!(f, "the Newton step (overflow)"),
+        }
+    }
 }
 
 impl SolveStatus {
@@ -30,9 +60,16 @@ impl SolveStatus {
 /// What an iterative solver offers: solve from a warm start, then read the trajectory, the
 /// feedback policy `u = ū − k − K·(x ⊖ x̄)` and the convergence measures.
 pub trait Solver {
-    /// Solves from `(init_xs, init_us)` (empty slices: zeros / rollout), with at most `max_iter`
-    /// iterations. `is_feasible` declares that `init_xs` is the rollout of `init_us` from `x0`;
-    /// `init_reg` overrides the initial regularisation. Errors only on malformed input.
+    /// Solves from `(init_xs, init_us)` with at most `max_iter` iterations.
+    ///
+    /// - `init_xs`: `T + 1` states, or empty (then `x0` everywhere, or the rollout of the
+    ///   controls when `is_feasible`);
+    /// - `init_us`: `T` controls of each node's size, or empty (zeros);
+    /// - `is_feasible`: declares that `init_xs` is the rollout of `init_us` from `x0`
+    ///   (checked: a guess whose gaps exceed round-off is an error);
+    /// - `init_reg`: the initial regularisation (default [`crate::SolverOptions::reg_min`]).
+    ///
+    /// Errors only on malformed input; what happened numerically is the [`SolveStatus`].
     fn solve(
         &mut self,
         init_xs: &[DVector<f64>],
@@ -59,7 +96,11 @@ pub trait Solver {
     fn cost(&self) -> f64;
     /// The last stopping value `|d1 + ½·d2|`.
     fn stop(&self) -> f64;
-    /// Iterations performed by the last solve.
+    /// Iterations of the last solve, counted as Crocoddyl counts them: on
+    /// [`SolveStatus::Converged`], the index of the iteration whose direction met the stopping
+    /// test (that iteration's step is applied too and appears in the log, so a converged LQR
+    /// reports 1 and logs iterations 0 and 1); otherwise the iterations run (`max_iter` on
+    /// [`SolveStatus::MaxIterations`]).
     fn iterations(&self) -> usize;
     /// Expected-improvement coefficients `(d1, d2)`: `ΔV_exp(α) = α·(d1 + ½·α·d2)`.
     fn expected_improvement(&self) -> (f64, f64);

@@ -79,10 +79,12 @@ fn logger_and_verbose_callbacks_record_every_iteration() {
     s.add_callback(Box::new(SolverLog::default()));
     s.add_callback(Box::new(VerboseCallback::to_writer(Box::new(std::io::sink()))));
     let (xs0, us0) = random_guess(s.problem(), 2);
-    s.solve(&xs0, &us0, 10, false, None).unwrap();
+    assert_eq!(s.solve(&xs0, &us0, 10, false, None).unwrap(), SolveStatus::Converged);
     let cbs = s.take_callbacks();
     let log = cbs[0].as_any().downcast_ref::<SolverLog>().unwrap();
-    assert_eq!(log.iterations.len(), s.iterations());
+    // Crocoddyl's count: the confirming iteration is logged but not counted
+    assert_eq!(log.iterations.len(), s.iterations() + 1);
+    assert!(log.iterations.last().unwrap().stop < 1e-9);
     assert!(log.iterations[0].accepted && log.iterations[0].step == 1.0);
-    assert!(log.to_table().lines().count() == s.iterations() + 1);
+    assert!(log.to_table().lines().count() == s.iterations() + 2);
 }

@@ -108,14 +108,14 @@ fn locally_non_convex_but_bounded_cost_converges_through_local_shifts() {
 fn malformed_warm_starts_are_typed_errors() {
     let mut s = DdpSolver::fddp(problem(1.0, f64::INFINITY, [1.0, 1.0]));
     let e = s.solve(&[DVector::zeros(2)], &[], 5, false, None).unwrap_err();
-    assert_eq!(e.to_string(), "number of states of the initial guess xs has size 1, expected 11");
+    assert_eq!(e.to_string(), "the initial guess xs holds 1 states, expected 11");
     let mut us = vec![DVector::zeros(2); 10];
     us[3] = DVector::zeros(3);
     let e = s.solve(&[], &us, 5, false, None).unwrap_err();
-    assert_eq!(e.to_string(), "u of running node 3 has size 3, expected 2");
+    assert_eq!(e.to_string(), "u at running node 3 has size 3, expected 2");
     us[3] = DVector::from_vec(vec![0.0, f64::NAN]);
     let e = s.solve(&[], &us, 5, false, None).unwrap_err();
-    assert_eq!(e.to_string(), "u of running node 3 is not finite (entry 1 = NaN)");
+    assert_eq!(e.to_string(), "u at running node 3 is not finite (entry 1 = NaN)");
     let e = s.solve(&[], &[], 5, false, Some(f64::NAN)).unwrap_err();
     assert!(e.to_string().contains("init_reg"));
     assert!(s.solve(&[], &[], 10, false, None).unwrap().converged());

@@ -90,10 +90,12 @@ macro_rules! run_wide_copy {
     };
 }
 
-/// Why a backward pass stopped.
+/// Why a backward pass stopped, and at which node.
 pub(crate) enum BackwardFailure {
+    /// `Q`, the gains or the value function of the node are not finite.
     NonFinite(usize),
-    RegularizationLimit,
+    /// No shift below `reg_max` made the node's model convex.
+    RegularizationLimit(usize),
 }
 
 /// Expected-improvement pieces accumulated by the backward pass.
@@ -850,7 +852,7 @@ impl DdpSolver {
                 local = if local == 0.0 { 10.0 * preg.max(options.reg_min) } else { local * options.reg_incfactor };
                 shift = preg + local;
                 if shift >= options.reg_max || !local.is_finite() {
-                    return Err(BackwardFailure::RegularizationLimit);
+                    return Err(BackwardFailure::RegularizationLimit(t));
                 }
             }
             imp.max_shift = imp.max_shift.max(local);
@@ -881,7 +883,8 @@ impl DdpSolver {
                 imp.vx_f += vf;
                 imp.f_vxx_f += fvf;
             }
-            if !finite2(vx_t.as_slice(), vxx_t.as_slice()) {
+            // the feed-forward of controls outside the coupled step is not in V: checked here
+            if !finite2(vx_t.as_slice(), vxx_t.as_slice()) || !finite2(kff[t].as_slice(), &[]) {
                 return Err(BackwardFailure::NonFinite(t));
             }
         }

@@ -3,7 +3,7 @@
 use super::workspace::Workspace;
 use super::DdpSolver;
 use crate::kernels::{dispatch, gemm, Arith, Init};
-use ocp_core::{DMatrix, DVector};
+use ocp_core::{DMatrix, DVector, DataBlock};
 
 /// `u = ū − α·k − K·dx`.
 #[inline(always)]
@@ -62,9 +62,10 @@ impl DdpSolver {
     ///
     /// DDP, and FDDP when feasible or `α = 1`: `x̂_0 = x0`, `x̂_{t+1} = f(x̂_t, û_t)` (gaps closed).
     /// FDDP otherwise: `x̂_0 = x0 ⊕ (α−1)·f_0`, `x̂_{t+1} = f(x̂_t, û_t) ⊕ (α−1)·f_{t+1}` (a
-    /// fraction `1 − α` of each gap kept). Returns the trial cost, or `None` when the model
-    /// produced a non-finite value; for FDDP also `dv = −Σ f_tᵀ V_xx,t (x̄_t ⊖ x̂_t)` in `self.dv`.
-    pub(crate) fn forward_pass(&mut self, alpha: f64) -> Option<f64> {
+    /// fraction `1 − α` of each gap kept). Returns the trial cost, or the node and block where the
+    /// model produced a non-finite value; for FDDP also `dv = −Σ f_tᵀ V_xx,t (x̄_t ⊖ x̂_t)` in
+    /// `self.dv`.
+    pub(crate) fn forward_pass(&mut self, alpha: f64) -> Result<f64, (usize, DataBlock)> {
         let fddp = self.kind.feasibility_driven();
         let boxed = self.kind.boxed();
         let close = !fddp || self.is_feasible || alpha == 1.0;
@@ -103,7 +104,7 @@ impl DdpSolver {
             // 0·a is ±0 for finite a and NaN otherwise: one branch-free reduction
             let zero = d.xnext.as_slice().iter().fold(0.0 * d.cost, |s, a| s + 0.0 * a);
             if zero != 0.0 {
-                return None;
+                return Err((t, if d.cost.is_finite() { DataBlock::Xnext } else { DataBlock::Cost }));
             }
             cost += d.cost;
             if close {
@@ -121,10 +122,10 @@ impl DdpSolver {
         }
         let d = problem.calc_trial_terminal(xs_try[t_end].as_slice());
         if !d.cost.is_finite() {
-            return None;
+            return Err((t_end, DataBlock::Cost));
         }
         cost += d.cost;
         self.dv = if fddp { dv } else { 0.0 };
-        Some(cost)
+        Ok(cost)
     }
 }

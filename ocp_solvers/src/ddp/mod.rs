@@ -7,11 +7,12 @@ mod forward;
 mod workspace;
 
 use crate::callback::{Callback, IterationInfo};
+use crate::finite;
 use crate::options::SolverOptions;
-use crate::solver::{SolveStatus, Solver};
+use crate::solver::{NonFiniteQuantity, SolveStatus, Solver};
 use backward::{BackwardFailure, Improvement};
 use ocp_core::error::check_vector;
-use ocp_core::{DMatrix, DVector, Location, OcpError, Result, ShootingProblem};
+use ocp_core::{DMatrix, DVector, DataBlock, Location, OcpError, Result, ShootingProblem};
 use workspace::Workspace;
 
 /// Which member of the DDP family a [`DdpSolver`] runs.
@@ -140,16 +141,22 @@ impl DdpSolver {
     }
 
     /// Copies the guess into the solver's buffers (projected onto the control bounds by the box
-    /// variants) and returns whether it may still be treated as feasible.
-    fn set_candidate(&mut self, init_xs: &[DVector<f64>], init_us: &[DVector<f64>], is_feasible: bool) -> Result<bool> {
+    /// variants) and returns whether it may still be treated as feasible, or the status of a
+    /// rollout that met a non-finite value.
+    fn set_candidate(
+        &mut self,
+        init_xs: &[DVector<f64>],
+        init_us: &[DVector<f64>],
+        is_feasible: bool,
+    ) -> Result<std::result::Result<bool, SolveStatus>> {
         let t = self.problem.horizon();
         if !init_us.is_empty() {
             self.problem.check_controls(init_us)?;
         }
         if !init_xs.is_empty() {
             if init_xs.len() != t + 1 {
-                return Err(OcpError::Dimension {
-                    what: "number of states",
+                return Err(OcpError::Count {
+                    what: "states",
                     location: Location::Item("the initial guess xs"),
                     expected: t + 1,
                     found: init_xs.len(),
@@ -182,20 +189,36 @@ impl DdpSolver {
         }
         // a projected guess is no longer the rollout the caller may have declared
         let is_feasible = is_feasible && !projected;
-        if init_xs.is_empty() {
-            if is_feasible {
-                let Workspace { us, xs, .. } = &mut self.w;
-                self.problem.rollout(us, xs)?;
-            } else {
-                let x0 = self.problem.x0().clone_owned();
-                self.w.xs.iter_mut().for_each(|x| x.copy_from(&x0));
-            }
-        } else {
+        if !init_xs.is_empty() {
             for (x, x_init) in self.w.xs.iter_mut().zip(init_xs) {
                 x.copy_from(x_init);
             }
+        } else if is_feasible {
+            return Ok(self.roll_out_guess().map(|()| true));
+        } else {
+            let x0 = self.problem.x0().clone_owned();
+            self.w.xs.iter_mut().for_each(|x| x.copy_from(&x0));
         }
-        Ok(is_feasible)
+        Ok(Ok(is_feasible))
+    }
+
+    /// `xs` ← the rollout of `us` from `x0` (through the trial datas); a non-finite state or cost
+    /// stops it, names the node and leaves the states after it at the last finite one.
+    fn roll_out_guess(&mut self) -> std::result::Result<(), SolveStatus> {
+        let Self { problem, w, .. } = self;
+        w.xs[0].copy_from(problem.x0());
+        for k in 0..problem.horizon() {
+            let d = problem.calc_trial(k, w.xs[k].as_slice(), w.us[k].as_slice());
+            if let Some(b) = DataBlock::VALUES.into_iter().find(|&b| d.block(b).iter().any(|a| !a.is_finite())) {
+                let last = w.xs[k].clone_owned();
+                w.xs[k + 1..].iter_mut().for_each(|x| x.copy_from(&last));
+                return Err(SolveStatus::NonFinite { node: k, quantity: NonFiniteQuantity::Model(b) });
+            }
+            let (xk, xnext) = w.xs.split_at_mut(k + 1);
+            let _ = xk;
+            xnext[0].copy_from(&d.xnext);
+        }
+        Ok(())
     }
 
     /// Gaps `f_0 = x0 ⊖ x_0`, `f_{t+1} = f(x_t, u_t) ⊖ x_{t+1}` from the current datas; zero when
@@ -213,7 +236,7 @@ impl DdpSolver {
             let xnext = &self.problem.running_data(t).xnext;
             state.diff(self.w.xs[t + 1].as_slice(), xnext.as_slice(), self.w.fs[t + 1].as_mut_slice());
         }
-        self.ffeas = self.w.fs.iter().map(|f| f.amax()).fold(0.0, f64::max);
+        self.ffeas = finite::max_abs_all(self.w.fs.iter().map(|f| f.as_slice()));
         if self.ffeas <= self.options.th_gaptol {
             self.is_feasible = true;
         }
@@ -243,41 +266,134 @@ impl DdpSolver {
         }
     }
 
-    fn run(&mut self, max_iter: usize) -> SolveStatus {
-        // the first iteration's derivatives with the values, in one sweep
-        let mut need_diff = max_iter == 0;
-        self.cost = if need_diff {
+    /// Evaluates the iterate (with derivatives unless `max_iter == 0`), checks its values and,
+    /// when the guess was declared feasible, that it is one.
+    fn evaluate_guess(&mut self, max_iter: usize) -> Result<Option<SolveStatus>> {
+        self.cost = if max_iter == 0 {
             self.problem.calc_unchecked(&self.w.xs, &self.w.us)
         } else {
             self.problem.calc_and_diff_unchecked(&self.w.xs, &self.w.us)
         };
-        if !self.cost.is_finite() {
-            let node = (0..self.problem.horizon()).find(|&k| !self.problem.running_data(k).cost.is_finite());
-            return SolveStatus::NonFinite { node: node.unwrap_or(self.problem.horizon()) };
+        if let Some(status) = finite::non_finite_value(&self.problem) {
+            return Ok(Some(status));
         }
-        if !need_diff {
+        if self.is_feasible {
+            // measure the gaps of the declared rollout once
+            self.is_feasible = false;
+            self.compute_gaps();
+            let (k, gap) = self.largest_gap();
+            let scale = 1.0 + finite::max_abs_all(self.w.xs.iter().map(|x| x.as_slice()));
+            if gap > FEASIBLE_GUESS_TOL * scale {
+                let at = if k == 0 {
+                    "x0 ⊖ xs[0]".to_string()
+                } else {
+                    format!("f(xs[{}], us[{}]) ⊖ xs[{k}]", k - 1, k - 1)
+                };
+                return Err(OcpError::InvalidArgument(format!(
+                    "the guess was declared feasible (is_feasible = true) but is not the rollout of its \
+                     controls from x0: the gap {at} is {gap:.3e}; pass is_feasible = false, or empty xs to \
+                     have the solver roll the controls out"
+                )));
+            }
+            self.is_feasible = true;
+            self.ffeas = 0.0;
+            self.w.fs.iter_mut().for_each(|f| f.fill(0.0));
+        } else if max_iter > 0 {
             self.compute_gaps();
         }
+        Ok(None)
+    }
+
+    /// The node `k` and ∞-norm of the largest gap `f_k`.
+    fn largest_gap(&self) -> (usize, f64) {
+        self.w.fs.iter().map(|f| finite::max_abs(f.as_slice())).enumerate().fold((0, 0.0), |(km, m), (k, g)| {
+            if g > m || g.is_nan() && !m.is_nan() {
+                (k, g)
+            } else {
+                (km, m)
+            }
+        })
+    }
+
+    /// What a failed backward pass means: a non-finite model block (named), an overflow, or a
+    /// regularisation that reached its limit.
+    fn backward_failure(&self, failure: BackwardFailure) -> SolveStatus {
+        let (node, non_finite) = match failure {
+            BackwardFailure::NonFinite(node) => (node, true),
+            BackwardFailure::RegularizationLimit(node) => (node, false),
+        };
+        match finite::non_finite_block(&self.problem, node) {
+            Some(status) => status,
+            None if non_finite => SolveStatus::NonFinite { node, quantity: NonFiniteQuantity::ValueFunction },
+            None => SolveStatus::RegularizationLimit,
+        }
+    }
+
+    /// Line search over `alphas`; accepts the first step that passes Crocoddyl's tests. Returns
+    /// the first non-finite trial when every step length gave one.
+    fn line_search(&mut self, imp: &Improvement, info: &mut IterationInfo) -> Option<SolveStatus> {
+        let mut first_failure = None;
+        let mut all_failed = true;
+        for a in 0..self.options.alphas.len() {
+            let alpha = self.options.alphas[a];
+            info.step = alpha;
+            let cost_try = match self.forward_pass(alpha) {
+                Ok(c) => c,
+                Err((node, block)) => {
+                    first_failure
+                        .get_or_insert(SolveStatus::NonFinite { node, quantity: NonFiniteQuantity::Trial(block) });
+                    continue;
+                }
+            };
+            all_failed = false;
+            let (d1, _, dv_exp) = self.improvement_with_gaps(imp, alpha);
+            let dv = self.cost - cost_try;
+            info.dv_exp = dv_exp;
+            info.dv = dv;
+            if self.accept(d1, dv_exp, dv) {
+                std::mem::swap(&mut self.w.xs, &mut self.w.xs_try);
+                std::mem::swap(&mut self.w.us, &mut self.w.us_try);
+                self.problem.accept_trials();
+                self.cost = cost_try;
+                if !self.kind.feasibility_driven() || alpha == 1.0 {
+                    self.is_feasible = true;
+                }
+                info.accepted = true;
+                return None;
+            }
+        }
+        if all_failed {
+            first_failure
+        } else {
+            None
+        }
+    }
+
+    /// The iterations, in Crocoddyl's order: direction and stopping value at the iterate, line
+    /// search, regularisation schedule, callbacks, then the stopping test on the direction of
+    /// this iteration (computed at a feasible iterate), so the returned iterate includes the
+    /// step that confirmed convergence.
+    fn run(&mut self, max_iter: usize) -> Result<SolveStatus> {
+        if let Some(status) = self.evaluate_guess(max_iter)? {
+            return Ok(status);
+        }
+        let mut need_diff = false;
         for iter in 0..max_iter {
             self.iter = iter;
             if need_diff {
                 self.problem.calc_diff_unchecked(&self.w.xs, &self.w.us);
                 self.compute_gaps();
-                need_diff = false;
             }
             let imp = match self.backward_pass() {
                 Ok(imp) => imp,
-                Err(BackwardFailure::NonFinite(node)) => return SolveStatus::NonFinite { node },
-                Err(BackwardFailure::RegularizationLimit) => return SolveStatus::RegularizationLimit,
+                Err(failure) => return Ok(self.backward_failure(failure)),
             };
             let preg_used = self.preg;
             self.preg = self.preg.max(imp.max_shift);
             self.d1 = imp.qu_k;
             self.d2 = -imp.k_quu_k;
             self.stop = (self.d1 + 0.5 * self.d2).abs();
-            if self.is_feasible && self.stop < self.options.th_stop {
-                return SolveStatus::Converged;
-            }
+            let was_feasible = self.is_feasible;
             let mut info = IterationInfo {
                 iter,
                 cost: self.cost,
@@ -290,27 +406,10 @@ impl DdpSolver {
                 dv: 0.0,
                 accepted: false,
             };
-            for a in 0..self.options.alphas.len() {
-                let alpha = self.options.alphas[a];
-                info.step = alpha;
-                let Some(cost_try) = self.forward_pass(alpha) else { continue };
-                let (d1, _, dv_exp) = self.improvement_with_gaps(&imp, alpha);
-                let dv = self.cost - cost_try;
-                info.dv_exp = dv_exp;
-                info.dv = dv;
-                if self.accept(d1, dv_exp, dv) {
-                    std::mem::swap(&mut self.w.xs, &mut self.w.xs_try);
-                    std::mem::swap(&mut self.w.us, &mut self.w.us_try);
-                    self.problem.accept_trials();
-                    self.cost = cost_try;
-                    if !self.kind.feasibility_driven() || alpha == 1.0 {
-                        self.is_feasible = true;
-                    }
-                    info.accepted = true;
-                    need_diff = true;
-                    break;
-                }
+            if let Some(status) = self.line_search(&imp, &mut info) {
+                return Ok(status);
             }
+            need_diff = info.accepted;
             let o = &self.options;
             if info.step > o.th_stepdec {
                 self.preg = (self.preg / o.reg_decfactor).max(o.reg_min);
@@ -320,19 +419,27 @@ impl DdpSolver {
             }
             info.cost = self.cost;
             self.iter = iter + 1;
-            if self.preg >= self.options.reg_max {
-                self.notify(info);
-                return SolveStatus::RegularizationLimit;
-            }
             if need_diff && self.is_feasible {
                 self.ffeas = 0.0;
             }
             self.notify(info);
+            if self.preg >= self.options.reg_max {
+                return Ok(SolveStatus::RegularizationLimit);
+            }
+            if was_feasible && self.stop < self.options.th_stop {
+                // Crocoddyl's count: the index of the confirming iteration
+                self.iter = iter;
+                return Ok(SolveStatus::Converged);
+            }
         }
         self.iter = max_iter;
-        SolveStatus::MaxIterations
+        Ok(SolveStatus::MaxIterations)
     }
 }
+
+/// Gaps a guess declared feasible may have, relative to `1 + max |x|` (round-off of a rollout
+/// computed elsewhere, e.g. by another build of the same model).
+const FEASIBLE_GUESS_TOL: f64 = 1e-9;
 
 impl Solver for DdpSolver {
     fn solve(
@@ -348,19 +455,22 @@ impl Solver for DdpSolver {
                 return Err(OcpError::InvalidArgument(format!("init_reg must be finite and ≥ 0, got {r}")));
             }
         }
-        let is_feasible = self.set_candidate(init_xs, init_us, is_feasible)?;
+        let is_feasible = match self.set_candidate(init_xs, init_us, is_feasible)? {
+            Ok(feasible) => feasible,
+            Err(status) => {
+                self.iter = 0;
+                self.cost = f64::NAN;
+                return Ok(status);
+            }
+        };
         self.is_feasible = is_feasible;
         self.preg = init_reg.unwrap_or(self.options.reg_min);
         self.iter = 0;
         self.stop = f64::NAN;
         self.ffeas = if is_feasible { 0.0 } else { f64::NAN };
-        let status = self.run(max_iter);
-        // 0·a is ±0 for finite a and NaN otherwise: one branch-free reduction per vector
-        let all_finite =
-            self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.as_slice().iter().fold(0.0, |s, a| s + 0.0 * a) == 0.0);
-        if !all_finite {
-            return Ok(SolveStatus::NonFinite { node: self.problem.horizon() });
-        }
+        let status = self.run(max_iter)?;
+        // accepted trials are finite, so this never fires unless a model breaks its contract
+        debug_assert!(self.w.us.iter().chain(self.w.xs.iter()).all(|v| v.iter().all(|a| a.is_finite())));
         Ok(status)
     }
     fn problem(&self) -> &ShootingProblem {

@@ -1,6 +1,8 @@
 //! Problem builders shared by the solver tests.
 #![allow(dead_code)]
 
+pub mod reference_qp;
+
 use ocp_core::*;
 use ocp_models::LqrModel;
 use rand::{Rng, SeedableRng};
