@@ -1,6 +1,7 @@
 //! The `quadruped` command line: one file per subcommand.
 
 pub mod bench;
+pub mod output;
 pub mod perturb;
 pub mod plots;
 pub mod region;

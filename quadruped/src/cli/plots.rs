@@ -1,7 +1,7 @@
 //! PNG plots of a walk (plotters, bitmap backend, DejaVu Sans embedded: no system font libraries).
 
+use super::output::{OutputError, Outputs};
 use plotters::prelude::*;
-use std::path::Path;
 use std::sync::Once;
 
 /// The series of a walk, one entry per logged tick.
@@ -38,41 +38,35 @@ fn register_font() {
 
 pub(crate) type Err = Box<dyn std::error::Error>;
 
-/// Draws a PNG of `size` pixels with `draw` on a white canvas (font registered) and writes it
-/// atomically to `path`: a temporary file renamed into place, removed if drawing fails.
+/// Draws the PNG `name` of `size` pixels with `draw` on a white canvas (font registered) into
+/// the output set `out` (its temporary file until the set is committed).
 pub(crate) fn draw_png(
-    path: &Path,
+    out: &mut Outputs,
+    name: &str,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), Err>,
-) -> Result<(), Err> {
+) -> Result<(), OutputError> {
     register_font();
-    let tmp = path.with_extension("tmp.png");
-    let drawn = (|| -> Result<(), Err> {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    out.draw(name, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
         root.fill(&WHITE)?;
         draw(&root)?;
         root.present()?;
         Ok(())
-    })();
-    match drawn {
-        Ok(()) => Ok(std::fs::rename(&tmp, path)?),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    })
 }
 
-/// One chart of several named series `(name, values, colour, dashed)` against time, written
-/// atomically to `path`.
+/// One chart of several named series `(name, values, colour, dashed)` against time, drawn as the
+/// PNG `name` of the output set `out`.
 pub(crate) fn chart(
-    path: &Path,
+    out: &mut Outputs,
+    name: &str,
     title: &str,
     ylabel: &str,
     t: &[f64],
     series: &[(String, Vec<f64>, RGBColor, bool)],
-) -> Result<(), Err> {
-    draw_png(path, (1000, 420), |root| {
+) -> Result<(), OutputError> {
+    draw_png(out, name, (1000, 420), |root| {
         let (t0, t1) = (t.first().copied().unwrap_or(0.0), t.last().copied().unwrap_or(1.0).max(1e-3));
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (_, v, _, _) in series {
@@ -109,11 +103,12 @@ pub(crate) fn chart(
 }
 
 /// Writes `velocity.png`, `orientation.png`, `feet.png` (heights, and the stance diagram as
-/// offset bars) and `forces.png` into `dir`.
-pub fn write_plots(dir: &Path, tr: &WalkTrace) -> Result<(), Err> {
+/// offset bars) and `forces.png` into the output set `out`.
+pub fn write_plots(out: &mut Outputs, tr: &WalkTrace) -> Result<(), OutputError> {
     let col = |f: &dyn Fn(usize) -> f64| (0..tr.t.len()).map(f).collect::<Vec<f64>>();
     chart(
-        &dir.join("velocity.png"),
+        out,
+        "velocity.png",
         "Base velocity and command",
         "m/s, rad/s",
         &tr.t,
@@ -127,7 +122,8 @@ pub fn write_plots(dir: &Path, tr: &WalkTrace) -> Result<(), Err> {
         ],
     )?;
     chart(
-        &dir.join("orientation.png"),
+        out,
+        "orientation.png",
         "Base orientation",
         "rad",
         &tr.t,
@@ -153,12 +149,12 @@ pub fn write_plots(dir: &Path, tr: &WalkTrace) -> Result<(), Err> {
         .into_iter()
         .map(|(n, v, c, d)| (n, v.into_iter().map(|y| if y.is_nan() { -0.1 } else { y }).collect(), c, d))
         .collect();
-    chart(&dir.join("feet.png"), "Foot heights and stance (bars)", "m", &tr.t, &feet)?;
+    chart(out, "feet.png", "Foot heights and stance (bars)", "m", &tr.t, &feet)?;
     let mut forces = Vec::new();
     for i in 0..4 {
         forces.push((format!("{} fz", FEET[i]), col(&|k| tr.fz[k][i]), COLORS[i], false));
         forces.push((format!("{} planned", FEET[i]), col(&|k| tr.plan_fz[k][i]), COLORS[i], true));
     }
-    chart(&dir.join("forces.png"), "Normal contact forces: simulated and planned", "N", &tr.t, &forces)?;
+    chart(out, "forces.png", "Normal contact forces: simulated and planned", "N", &tr.t, &forces)?;
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! `quadruped region`: the viable-region sweeps of Figs. 3–4, OCP by OCP (both planes of one OCP
 //! timed together), with a progress bar; writes `region_<plane>.csv` and `region_<plane>.png`.
 
+use super::output::Outputs;
 use super::study_plots::region_plot;
-use super::walk::{create_out_dir, write_atomic};
 use crate::mpc::OcpKind;
 use crate::study::{count, run_region, to_csv, Plane, RegionCell, RegionCount, RegionSettings};
 use std::path::PathBuf;
@@ -21,6 +21,11 @@ pub struct RegionOptions {
     pub out: PathBuf,
 }
 
+/// The files `region` writes for `planes`: `region_<plane>.csv` and `region_<plane>.png` each.
+pub fn region_files(planes: &[Plane]) -> Vec<String> {
+    planes.iter().flat_map(|p| ["csv", "png"].map(|ext| format!("region_{}.{ext}", p.name()))).collect()
+}
+
 /// What `region` measured.
 #[derive(Debug, Clone)]
 pub struct RegionOutcome {
@@ -30,15 +35,19 @@ pub struct RegionOutcome {
     pub counts: Vec<RegionCount>,
     /// Wall time (s) of each OCP's sweep (all its planes), in the order of the options.
     pub wall_s: Vec<f64>,
+    /// The files written, per plane its CSV then its PNG.
+    pub files: Vec<PathBuf>,
 }
 
-/// Runs the sweeps and writes the CSV and PNG of each plane into `opts.out`.
+/// Runs the sweeps and writes the CSV and PNG of each plane into `opts.out` (all or none: the
+/// targets are checked before the sweeps).
 pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box<dyn std::error::Error>> {
     opts.settings.validate()?;
     if opts.planes.is_empty() || opts.ocps.is_empty() {
         return Err("region: nothing to sweep (no plane or no OCP)".into());
     }
-    create_out_dir(&opts.out)?;
+    let names = region_files(&opts.planes);
+    let mut out = Outputs::prepare(&opts.out, &names.iter().map(String::as_str).collect::<Vec<_>>())?;
     let g = opts.settings.grid;
     let total = (g * g * opts.planes.len() * opts.ocps.len()) as u64;
     let bar = if progress { indicatif::ProgressBar::new(total) } else { indicatif::ProgressBar::hidden() };
@@ -61,8 +70,9 @@ pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box
     for &plane in &opts.planes {
         let mine: Vec<RegionCell> = cells.iter().filter(|c| c.plane == plane.name()).cloned().collect();
         counts.extend(count(&mine, &opts.ocps, plane, g));
-        write_atomic(&opts.out.join(format!("region_{}.csv", plane.name())), to_csv(&mine).as_bytes())?;
-        region_plot(&opts.out.join(format!("region_{}.png", plane.name())), plane, &opts.settings, &mine, &opts.ocps)?;
+        out.write(&format!("region_{}.csv", plane.name()), to_csv(&mine).as_bytes())?;
+        region_plot(&mut out, &format!("region_{}.png", plane.name()), plane, &opts.settings, &mine, &opts.ocps)?;
     }
-    Ok(RegionOutcome { cells, counts, wall_s })
+    let files = out.commit()?;
+    Ok(RegionOutcome { cells, counts, wall_s, files })
 }

@@ -3,9 +3,9 @@
 //! coarse version (the test suite's smoke test).
 
 use super::bench::bench_ocp;
-use super::perturb::perturb_all;
-use super::region::{region, RegionOptions};
-use super::walk::{create_out_dir, write_atomic};
+use super::output::{check, Outputs};
+use super::perturb::{perturb_all, PERTURB_FILES};
+use super::region::{region, region_files, RegionOptions};
 use crate::mpc::OcpKind;
 use crate::study::{render_report, PerturbSettings, Plane, RegionSettings, StudyResults};
 use std::path::PathBuf;
@@ -20,9 +20,13 @@ pub struct StudyOptions {
 }
 
 /// Runs everything and writes `report.md` (atomically, last, so an interrupted study leaves the
-/// previous report intact).
+/// previous report intact). Every file of the study is checked before the first run.
 pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dyn std::error::Error>> {
-    create_out_dir(&opts.out)?;
+    let regions = region_files(&Plane::ALL);
+    let mut names = vec!["report.md"];
+    names.extend(regions.iter().map(String::as_str));
+    names.extend(PERTURB_FILES);
+    check(&opts.out, &names)?;
     let ocps = OcpKind::ALL.to_vec();
     let trials = if opts.quick { 200 } else { 5000 };
     let say = |m: &str| {
@@ -67,6 +71,8 @@ pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dy
         perturb_runs,
         threads: rayon::current_num_threads(),
     };
-    write_atomic(&opts.out.join("report.md"), render_report(&results).as_bytes())?;
+    let mut report = Outputs::prepare(&opts.out, &["report.md"])?;
+    report.write("report.md", render_report(&results).as_bytes())?;
+    report.commit()?;
     Ok(results)
 }

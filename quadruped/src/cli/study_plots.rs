@@ -1,25 +1,26 @@
 //! PNG figures of the study: viable-region boundaries per plane (Figs. 3–4) and the perturbation
-//! plots (Figs. 5–6), written atomically.
+//! plots (Figs. 5–6), drawn into the output set of their command.
 
-use super::plots::{chart, draw_png, Err, COLORS};
+use super::output::{OutputError, Outputs};
+use super::plots::{chart, draw_png, COLORS};
 use crate::mpc::OcpKind;
 use crate::study::{PerturbRun, PerturbSettings, Plane, RegionCell, RegionSettings};
 use plotters::prelude::*;
-use std::path::Path;
 
 /// The boundary of each OCP's viable cells in `plane`: a cell edge is drawn where a viable cell meets
 /// a non-viable one (or the grid's border), one colour per OCP; viable cells are lightly filled.
 pub fn region_plot(
-    path: &Path,
+    out: &mut Outputs,
+    name: &str,
     plane: Plane,
     s: &RegionSettings,
     cells: &[RegionCell],
     ocps: &[OcpKind],
-) -> Result<(), Err> {
+) -> Result<(), OutputError> {
     let [ra, rb] = plane.ranges();
     let g = s.grid;
     let (ha, hb) = (0.5 * (ra.1 - ra.0) / (g - 1) as f64, 0.5 * (rb.1 - rb.0) / (g - 1) as f64);
-    draw_png(path, (820, 760), |root| {
+    draw_png(out, name, (820, 760), |root| {
         let title = format!("Viable region, plane {} ({}×{} grid)", plane.name(), g, g);
         let mut c = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
@@ -84,7 +85,7 @@ pub fn region_plot(
 
 /// `perturb_angles.png`, `perturb_velocity.png` (both controllers overlaid, from 0.5 s before the
 /// push to 2 s after) and `perturb_stance.png` (stance diagram of each controller around the push).
-pub fn perturb_plots(dir: &Path, runs: &[PerturbRun], s: &PerturbSettings) -> Result<(), Err> {
+pub fn perturb_plots(out: &mut Outputs, runs: &[PerturbRun], s: &PerturbSettings) -> Result<(), OutputError> {
     let (t0, t1) = (s.start - 0.5, s.start + 2.0);
     let len = runs.iter().map(|r| r.trace.t.iter().filter(|t| **t <= t1).count()).min().unwrap_or(0);
     let first = runs.first().map(|r| r.trace.t.iter().take(len).filter(|t| **t < t0).count()).unwrap_or(0);
@@ -104,14 +105,14 @@ pub fn perturb_plots(dir: &Path, runs: &[PerturbRun], s: &PerturbSettings) -> Re
         }
     }
     let title = format!("Base angles, push {:.0} N for {:.0} ms at {:.2} s", s.force, s.duration * 1e3, s.start);
-    chart(&dir.join("perturb_angles.png"), &title, "rad", &t, &angles)?;
+    chart(out, "perturb_angles.png", &title, "rad", &t, &angles)?;
     let title = format!("Base velocity (heading frame), push {:.0} N for {:.0} ms", s.force, s.duration * 1e3);
-    chart(&dir.join("perturb_velocity.png"), &title, "m/s, rad/s", &t, &vel)?;
-    stance_plot(&dir.join("perturb_stance.png"), runs, s.start - 0.3, s.start + 1.2, s.start)
+    chart(out, "perturb_velocity.png", &title, "m/s, rad/s", &t, &vel)?;
+    stance_plot(out, runs, s.start - 0.3, s.start + 1.2, s.start)
 }
 
-fn stance_plot(path: &Path, runs: &[PerturbRun], t0: f64, t1: f64, push: f64) -> Result<(), Err> {
-    draw_png(path, (1000, 420), |root| {
+fn stance_plot(out: &mut Outputs, runs: &[PerturbRun], t0: f64, t1: f64, push: f64) -> Result<(), OutputError> {
+    draw_png(out, "perturb_stance.png", (1000, 420), |root| {
         let rows = (runs.len() * 4) as f64;
         // the left part of the x range holds the row names
         let left = t0 - 0.3 * (t1 - t0);

@@ -1,6 +1,7 @@
 //! `quadruped walk`: one closed-loop run in the built-in simulator, with a progress bar, a human
 //! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
+use super::output::{OutputError, Outputs};
 use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
@@ -91,17 +92,21 @@ pub struct WalkSummary {
     pub wall_s: f64,
 }
 
-/// Creates the output folder `dir` (and its parents), with an error naming it.
-pub fn create_out_dir(dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
-}
+/// The files `walk` writes into its output folder.
+pub const WALK_FILES: [&str; 6] =
+    ["walk.csv", "summary.json", "velocity.png", "orientation.png", "feet.png", "forces.png"];
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// failure never leaves a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
+/// failure never leaves a half-written file nor the temporary one; the error names `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let (dir, name) = match (path.parent(), path.file_name()) {
+        (Some(d), Some(n)) => (d, n.to_string_lossy().into_owned()),
+        _ => return Err(OutputError::NotInSet { path: path.to_path_buf() }),
+    };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let mut out = Outputs::prepare(dir, &[&name])?;
+    out.write(&name, bytes)?;
+    out.commit().map(|_| ())
 }
 
 const CSV_EVERY: usize = 10;
@@ -149,7 +154,8 @@ fn csv_row(out: &mut String, s: &LoopSample) {
     let _ = writeln!(out, ",{:.4},{:.4},{:.4}", s.command[0], s.command[1], s.command[2]);
 }
 
-/// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`].
+/// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`], all
+/// or none: the targets are checked before the run, and nothing is left behind on an error.
 pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
     if !(opts.duration.is_finite() && opts.duration > 0.0) {
         return Err(format!("--duration must be positive, got {}", opts.duration).into());
@@ -157,7 +163,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     if opts.command.iter().any(|c| !c.is_finite()) {
         return Err("the velocity command must be finite".into());
     }
-    create_out_dir(&opts.out)?;
+    let mut out = Outputs::prepare(&opts.out, &WALK_FILES)?;
     let config = LoopConfig::new(
         opts.ocp,
         opts.gait.gait()?,
@@ -204,8 +210,9 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         wbc_ms_mean: metrics.wbc_ms_mean,
         wall_s: t0.elapsed().as_secs_f64(),
     };
-    write_atomic(&opts.out.join("walk.csv"), csv.as_bytes())?;
-    write_atomic(&opts.out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    write_plots(&opts.out, &trace)?;
+    out.write("walk.csv", csv.as_bytes())?;
+    out.write("summary.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    write_plots(&mut out, &trace)?;
+    out.commit()?;
     Ok(summary)
 }
