@@ -1,6 +1,9 @@
 //! `quadruped`: the Solo-12 study's command line.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use quadruped::cli::args::{
+    Real, Whole, GRID, LINEAR_VELOCITY, PUSH_DURATION, PUSH_FORCE, TRIALS, WALK_DURATION, YAW_RATE,
+};
 use quadruped::cli::bench::bench_ocp;
 use quadruped::mpc::OcpKind;
 use std::process::ExitCode;
@@ -84,20 +87,20 @@ enum Command {
         /// Which OCP the MPC solves.
         #[arg(long, value_enum, default_value = "footstep")]
         ocp: OneOcp,
-        /// Forward velocity command (m/s).
-        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true, value_parser = Real(LINEAR_VELOCITY),
+              help = LINEAR_VELOCITY.help("Forward velocity command"))]
         vx: f64,
-        /// Lateral velocity command (m/s).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = Real(LINEAR_VELOCITY),
+              help = LINEAR_VELOCITY.help("Lateral velocity command"))]
         vy: f64,
-        /// Yaw-rate command (rad/s).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = Real(YAW_RATE),
+              help = YAW_RATE.help("Yaw-rate command"))]
         wz: f64,
         /// Gait.
         #[arg(long, value_enum, default_value = "trot")]
         gait: GaitArg,
-        /// Simulated seconds.
-        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = Real(WALK_DURATION),
+              help = WALK_DURATION.help("Simulated seconds"))]
         duration: f64,
         /// Output folder.
         #[arg(long, default_value = "out/walk")]
@@ -111,8 +114,7 @@ enum Command {
         /// Which OCP.
         #[arg(long, value_enum, default_value = "all")]
         ocp: OcpArg,
-        /// Number of timed iterations.
-        #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, default_value_t = 5000, allow_negative_numbers = true, value_parser = Whole(TRIALS), help = TRIALS.help("Number of timed iterations"))]
         trials: u64,
         /// Print one JSON object per OCP instead of a table.
         #[arg(long)]
@@ -121,8 +123,8 @@ enum Command {
     /// §IX-A: force RMSE between the linear DDP OCP (cone penalty) and the convex-MPC QP (hard
     /// friction cone, clarabel) on the same horizon.
     QpCompare {
-        /// Commanded forward velocity (m/s).
-        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true, value_parser = Real(LINEAR_VELOCITY),
+              help = LINEAR_VELOCITY.help("Commanded forward velocity"))]
         vx: f64,
         /// Print a JSON object instead of text.
         #[arg(long)]
@@ -137,8 +139,8 @@ enum Command {
         /// Which OCP.
         #[arg(long, value_enum, default_value = "all")]
         ocp: OcpArg,
-        /// Points per axis (the original: 29).
-        #[arg(long, default_value_t = 29, value_parser = clap::value_parser!(u64).range(2..=201))]
+        #[arg(long, default_value_t = 29, value_parser = clap::value_parser!(u64).range(2..=201),
+              help = GRID.help("Points per axis (the original: 29)"))]
         grid: u64,
         /// Output folder.
         #[arg(long, default_value = "out/region")]
@@ -153,11 +155,11 @@ enum Command {
         /// Which controller.
         #[arg(long, value_enum, default_value = "all")]
         ocp: PushOcp,
-        /// Lateral force on the base, base frame (N).
-        #[arg(long, default_value_t = -165.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = -165.0, allow_negative_numbers = true, value_parser = Real(PUSH_FORCE),
+              help = PUSH_FORCE.help("Lateral force on the base, base frame"))]
         force: f64,
-        /// Push duration (s).
-        #[arg(long, default_value_t = 0.011, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.011, allow_negative_numbers = true, value_parser = Real(PUSH_DURATION),
+              help = PUSH_DURATION.help("Push duration"))]
         duration: f64,
         /// Output folder.
         #[arg(long, default_value = "out/perturb")]
@@ -263,9 +265,6 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         Command::QpCompare { vx, json } => {
-            if !vx.is_finite() {
-                return Err(format!("--vx must be finite, got {vx}").into());
-            }
             let c = quadruped::baseline::compare_with_ddp(vx)?;
             if json {
                 say!("{}", serde_json::to_string(&c)?);

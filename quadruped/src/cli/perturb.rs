@@ -1,6 +1,7 @@
 //! `quadruped perturb`: the push experiment of Figs. 5–6 for the chosen controllers (in parallel),
 //! with the plots `perturb_angles.png`, `perturb_velocity.png` and `perturb_stance.png`.
 
+use super::args::{PUSH_DURATION, PUSH_FORCE};
 use super::output::Outputs;
 use super::study_plots::perturb_plots;
 use crate::mpc::OcpKind;
@@ -18,6 +19,8 @@ pub fn perturb_all(
     settings: &PerturbSettings,
     out: &Path,
 ) -> Result<Vec<PerturbRun>, Box<dyn std::error::Error>> {
+    PUSH_FORCE.check("--force", settings.force, &settings.force.to_string())?;
+    PUSH_DURATION.check("--duration", settings.duration, &settings.duration.to_string())?;
     settings.validate()?;
     if ocps.is_empty() {
         return Err("perturb: no OCP given".into());

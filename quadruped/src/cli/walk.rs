@@ -1,6 +1,7 @@
 //! `quadruped walk`: one closed-loop run in the built-in simulator, with a progress bar, a human
 //! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
+use super::args::{LINEAR_VELOCITY, WALK_DURATION, YAW_RATE};
 use super::output::{OutputError, Outputs};
 use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
@@ -157,11 +158,10 @@ fn csv_row(out: &mut String, s: &LoopSample) {
 /// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`], all
 /// or none: the targets are checked before the run, and nothing is left behind on an error.
 pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
-    if !(opts.duration.is_finite() && opts.duration > 0.0) {
-        return Err(format!("--duration must be positive, got {}", opts.duration).into());
-    }
-    if opts.command.iter().any(|c| !c.is_finite()) {
-        return Err("the velocity command must be finite".into());
+    WALK_DURATION.check("--duration", opts.duration, &opts.duration.to_string())?;
+    let bounds = [("--vx", LINEAR_VELOCITY), ("--vy", LINEAR_VELOCITY), ("--wz", YAW_RATE)];
+    for ((option, b), v) in bounds.into_iter().zip(opts.command) {
+        b.check(option, v, &v.to_string())?;
     }
     let mut out = Outputs::prepare(&opts.out, &WALK_FILES)?;
     let config = LoopConfig::new(
