@@ -6,6 +6,7 @@ use quadruped::cli::args::{
 };
 use quadruped::cli::bench::bench_ocp;
 use quadruped::mpc::OcpKind;
+use std::io::IsTerminal as _;
 use std::process::ExitCode;
 
 /// `println!` for the results: a reader that closed the pipe early (`quadruped bench --json |
@@ -181,6 +182,8 @@ enum Command {
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    // progress bars only where someone watches: never on a pipe, a file or in the tests
+    let progress = std::io::stderr().is_terminal();
     match cli.command {
         Command::Walk { ocp, vx, vy, wz, gait, duration, out, json } => {
             use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
@@ -197,7 +200,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 GaitArg::Bound => GaitChoice::Bound,
             };
             let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
-            let s = walk(&opts, !json)?;
+            let s = walk(&opts, progress)?;
             if json {
                 say!("{}", serde_json::to_string(&s)?);
             } else {
@@ -289,7 +292,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             };
             let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
             let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
-            let r = region(&opts, !json)?;
+            let r = region(&opts, progress)?;
             if json {
                 say!("{}", serde_json::to_string(&r.counts)?);
             } else {
@@ -311,7 +314,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 PushOcp::All => vec![OcpKind::Footstep, OcpKind::DtOptim],
             };
             let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
+            let spinner = spinner(progress, "perturb: the push and the bisection of the largest push survived");
             let runs = perturb_all(&ocps, &settings, &out)?;
+            spinner.finish_and_clear();
             if json {
                 say!("{}", serde_json::to_string(&runs)?);
             } else {
@@ -335,11 +340,23 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         }
         Command::Study { out, quick } => {
             use quadruped::cli::study::{study, StudyOptions};
+            // the study prints its stages on stderr in any case: a 20-minute run logs where it is
             study(&StudyOptions { out: out.clone(), quick }, true)?;
             say!("report: {}/report.md", out.display());
         }
     }
     Ok(())
+}
+
+/// A spinner with `message` on stderr while a run without a known length goes on; hidden unless
+/// `show`.
+fn spinner(show: bool, message: &'static str) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let s = indicatif::ProgressBar::new_spinner().with_message(message);
+    s.enable_steady_tick(std::time::Duration::from_millis(120));
+    s
 }
 
 fn main() -> ExitCode {

@@ -155,8 +155,25 @@ fn csv_row(out: &mut String, s: &LoopSample) {
     let _ = writeln!(out, ",{:.4},{:.4},{:.4}", s.command[0], s.command[1], s.command[2]);
 }
 
+/// The walk's progress bar on stderr (drawn only on a terminal), in simulated milliseconds; hidden
+/// unless `show`.
+fn progress_bar(show: bool, duration: f64) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new((duration * 1000.0).round() as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("walk [{bar:40}] {msg}, {elapsed} elapsed, about {eta} left")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
 /// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`], all
 /// or none: the targets are checked before the run, and nothing is left behind on an error.
+///
+/// `progress` shows a progress bar on stderr when it is a terminal.
 pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
     WALK_DURATION.check("--duration", opts.duration, &opts.duration.to_string())?;
     let bounds = [("--vx", LINEAR_VELOCITY), ("--vy", LINEAR_VELOCITY), ("--wz", YAW_RATE)];
@@ -170,8 +187,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
         opts.duration,
     );
-    let ticks = (opts.duration * 1000.0).round() as u64;
-    let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
+    let bar = progress_bar(progress, opts.duration);
     let mut csv = csv_header();
     let mut trace = WalkTrace::default();
     let mut k = 0usize;
@@ -192,6 +208,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         k += 1;
         if k.is_multiple_of(100) {
             bar.set_position(k as u64);
+            bar.set_message(format!("{:.1} of {:.1} s simulated", k as f64 * 1e-3, opts.duration));
         }
     })?;
     bar.finish_and_clear();
