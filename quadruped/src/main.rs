@@ -83,7 +83,7 @@ enum PushOcp {
 #[derive(Subcommand)]
 enum Command {
     /// Walk in the built-in simulator (closed loop: gait, footsteps, MPC, WBC); prints a summary,
-    /// writes a CSV log and summary.json to --out.
+    /// writes a CSV log, summary.json and four plots to --out.
     Walk {
         /// Which OCP the MPC solves.
         #[arg(long, value_enum, default_value = "footstep")]
@@ -132,7 +132,7 @@ enum Command {
         json: bool,
     },
     /// Figs. 3–4: the viable operating region over a grid of velocity commands (parallel runs);
-    /// writes region_<plane>.csv and region_<plane>.png to --out.
+    /// writes region_vx-vy.csv and .png, region_vx-wz.csv and .png (the planes chosen) to --out.
     Region {
         /// Which plane of commands.
         #[arg(long, value_enum, default_value = "both")]
@@ -205,13 +205,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 say!("{}", serde_json::to_string(&s)?);
             } else {
                 say!(
-                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} after {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms; wall {:.1} s",
+                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms mean; wall {:.1} s",
                     s.ocp,
                     s.gait,
                     s.command[0],
                     s.command[1],
                     s.command[2],
-                    if s.fell { "FELL" } else { "standing" },
+                    if s.fell { "FELL after" } else { "did not fall in" },
                     s.duration_s,
                     if s.vel_err_mean.is_finite() {
                         format!(
@@ -302,7 +302,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
                     say!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
                 }
-                say!("cells: {}/region_<plane>.csv, plots: {}/region_<plane>.png", out.display(), out.display());
+                let list = |ext: &str| {
+                    let files = r.files.iter().filter(|f| f.extension().is_some_and(|e| e == ext));
+                    files.map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
+                };
+                say!("cells: {}; plots: {}", list("csv"), list("png"));
             }
         }
         Command::Perturb { ocp, force, duration, out, json } => {

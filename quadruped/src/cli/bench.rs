@@ -40,7 +40,7 @@ pub fn bench_ocp(kind: OcpKind, trials: usize) -> Result<BenchRow, Box<dyn std::
     gait.roll();
     let next = Scenario::new(gait, 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0))?;
     mpc.prepare(&next.input())?;
-    let (solver, xs, us) = mpc.prepared().ok_or("no prepared cycle")?;
+    let (solver, xs, us) = mpc.prepared().ok_or("bench: the MPC did not prepare the timed cycle")?;
     let solver_name = if kind == OcpKind::DtOptim { "box-fddp" } else { "fddp" };
     solver.solve(xs, us, 1, false, None)?;
     let mut times = Vec::with_capacity(trials);
