@@ -60,9 +60,15 @@ enum OneOcp {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum GaitArg {
+    /// Diagonal pairs, period 0.32 s (the paper's gait).
     Trot,
+    /// One foot at a time, period 0.64 s.
     Walk,
+    /// Lateral pairs, period 0.32 s: no controller stabilises it yet, the robot falls within half a
+    /// second.
     Pace,
+    /// Front and hind pairs, period 0.32 s: no controller stabilises it yet, the robot falls within
+    /// half a second.
     Bound,
 }
 
@@ -97,7 +103,7 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = Real(YAW_RATE),
               help = YAW_RATE.help("Yaw-rate command"))]
         wz: f64,
-        /// Gait.
+        /// Gait (pace and bound: no controller stabilises them yet).
         #[arg(long, value_enum, default_value = "trot")]
         gait: GaitArg,
         #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = Real(WALK_DURATION),
@@ -199,6 +205,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 GaitArg::Pace => GaitChoice::Pace,
                 GaitArg::Bound => GaitChoice::Bound,
             };
+            if !gait.stabilised() {
+                eprintln!(
+                    "warning: no controller stabilises the {} gait yet; expect a fall within half a second",
+                    gait.name()
+                );
+            }
             let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
             let s = walk(&opts, progress)?;
             if json {

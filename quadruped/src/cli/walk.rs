@@ -35,6 +35,12 @@ impl GaitChoice {
             GaitChoice::Bound => "bound",
         }
     }
+    /// Whether some controller walks this gait for the 10 s of the main job: not yet the pace and
+    /// the bound, whose support line is far from the centre of mass (every OCP falls within
+    /// 0.5 s, docs/closed-loop.md).
+    pub fn stabilised(self) -> bool {
+        matches!(self, GaitChoice::Trot | GaitChoice::Walk)
+    }
     /// The gait.
     pub fn gait(self) -> Result<Gait, String> {
         let g = match self {
