@@ -1,6 +1,9 @@
 //! PNG plots of a walk (plotters, bitmap backend, DejaVu Sans embedded: no system font libraries).
 
 use super::output::{OutputError, Outputs};
+use super::walk_plots::{
+    draw_feet, draw_forces, draw_orientation, draw_velocity, FEET_SIZE, FORCES_SIZE, ORIENTATION_SIZE, VELOCITY_SIZE,
+};
 use plotters::prelude::*;
 use std::sync::Once;
 
@@ -25,18 +28,24 @@ pub struct WalkTrace {
     pub plan_fz: Vec<[f64; 4]>,
 }
 
-const FEET: [&str; 4] = ["FL", "FR", "HL", "HR"];
-pub(crate) const COLORS: [RGBColor; 4] =
+/// The feet, in the order of the trace's arrays.
+pub const FEET: [&str; 4] = ["FL", "FR", "HL", "HR"];
+/// The colours of the series: the feet, or the first quantities of a figure.
+pub const COLORS: [RGBColor; 4] =
     [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44), RGBColor(214, 39, 40)];
 
-fn register_font() {
+/// Registers the embedded DejaVu Sans as "sans-serif" (once).
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
     });
 }
 
-pub(crate) type Err = Box<dyn std::error::Error>;
+/// What drawing a figure can fail with (the plotting library's errors).
+pub type Err = Box<dyn std::error::Error>;
+/// The drawing area of a figure: a PNG file or an RGB buffer.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Draws the PNG `name` of `size` pixels with `draw` on a white canvas (font registered) into
 /// the output set `out` (its temporary file until the set is committed).
@@ -44,7 +53,7 @@ pub(crate) fn draw_png(
     out: &mut Outputs,
     name: &str,
     size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), Err>,
+    draw: impl FnOnce(&Area<'_>) -> Result<(), Err>,
 ) -> Result<(), OutputError> {
     register_font();
     out.draw(name, |tmp| {
@@ -102,59 +111,11 @@ pub(crate) fn chart(
     })
 }
 
-/// Writes `velocity.png`, `orientation.png`, `feet.png` (heights, and the stance diagram as
-/// offset bars) and `forces.png` into the output set `out`.
+/// Writes `velocity.png`, `orientation.png`, `feet.png` and `forces.png` (see
+/// [`super::walk_plots`]) into the output set `out`.
 pub fn write_plots(out: &mut Outputs, tr: &WalkTrace) -> Result<(), OutputError> {
-    let col = |f: &dyn Fn(usize) -> f64| (0..tr.t.len()).map(f).collect::<Vec<f64>>();
-    chart(
-        out,
-        "velocity.png",
-        "Base velocity and command",
-        "m/s, rad/s",
-        &tr.t,
-        &[
-            ("vx".into(), col(&|k| tr.vel[k][0]), COLORS[0], false),
-            ("vx command".into(), col(&|k| tr.cmd[k][0]), COLORS[0], true),
-            ("vy".into(), col(&|k| tr.vel[k][1]), COLORS[1], false),
-            ("vy command".into(), col(&|k| tr.cmd[k][1]), COLORS[1], true),
-            ("wz".into(), col(&|k| tr.vel[k][2]), COLORS[2], false),
-            ("wz command".into(), col(&|k| tr.cmd[k][2]), COLORS[2], true),
-        ],
-    )?;
-    chart(
-        out,
-        "orientation.png",
-        "Base orientation",
-        "rad",
-        &tr.t,
-        &[
-            ("roll".into(), col(&|k| tr.rpy[k][0]), COLORS[0], false),
-            ("pitch".into(), col(&|k| tr.rpy[k][1]), COLORS[1], false),
-            ("yaw".into(), col(&|k| tr.rpy[k][2]), COLORS[2], false),
-        ],
-    )?;
-    let mut feet = Vec::new();
-    for i in 0..4 {
-        feet.push((format!("{} height", FEET[i]), col(&|k| tr.foot_z[k][i]), COLORS[i], false));
-        // the gait diagram: a bar at −0.02·(i+1) m while the foot is planned in stance
-        feet.push((
-            format!("{} stance", FEET[i]),
-            col(&|k| if tr.stance[k][i] { -0.02 * (i as f64 + 1.0) } else { f64::NAN }),
-            COLORS[i],
-            true,
-        ));
-    }
-    // NaN gaps break the stance bars into segments
-    let feet: Vec<(String, Vec<f64>, RGBColor, bool)> = feet
-        .into_iter()
-        .map(|(n, v, c, d)| (n, v.into_iter().map(|y| if y.is_nan() { -0.1 } else { y }).collect(), c, d))
-        .collect();
-    chart(out, "feet.png", "Foot heights and stance (bars)", "m", &tr.t, &feet)?;
-    let mut forces = Vec::new();
-    for i in 0..4 {
-        forces.push((format!("{} fz", FEET[i]), col(&|k| tr.fz[k][i]), COLORS[i], false));
-        forces.push((format!("{} planned", FEET[i]), col(&|k| tr.plan_fz[k][i]), COLORS[i], true));
-    }
-    chart(out, "forces.png", "Normal contact forces: simulated and planned", "N", &tr.t, &forces)?;
-    Ok(())
+    draw_png(out, "velocity.png", VELOCITY_SIZE, |root| draw_velocity(root, tr))?;
+    draw_png(out, "orientation.png", ORIENTATION_SIZE, |root| draw_orientation(root, tr))?;
+    draw_png(out, "feet.png", FEET_SIZE, |root| draw_feet(root, tr))?;
+    draw_png(out, "forces.png", FORCES_SIZE, |root| draw_forces(root, tr))
 }
