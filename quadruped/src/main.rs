@@ -7,6 +7,7 @@ use quadruped::cli::args::{
 use quadruped::cli::bench::bench_ocp;
 use quadruped::mpc::OcpKind;
 use std::io::IsTerminal as _;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// `println!` for the results: a reader that closed the pipe early (`quadruped bench --json |
@@ -111,7 +112,7 @@ enum Command {
         duration: f64,
         /// Output folder.
         #[arg(long, default_value = "out/walk")]
-        out: std::path::PathBuf,
+        out: PathBuf,
         /// Print the summary as JSON.
         #[arg(long)]
         json: bool,
@@ -151,7 +152,7 @@ enum Command {
         grid: u64,
         /// Output folder.
         #[arg(long, default_value = "out/region")]
-        out: std::path::PathBuf,
+        out: PathBuf,
         /// Print `[{"ocp", "plane", "grid", "viable", "total"}]` instead of text.
         #[arg(long)]
         json: bool,
@@ -170,7 +171,7 @@ enum Command {
         duration: f64,
         /// Output folder.
         #[arg(long, default_value = "out/perturb")]
-        out: std::path::PathBuf,
+        out: PathBuf,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -180,186 +181,210 @@ enum Command {
     Study {
         /// Output folder of the report and its figures.
         #[arg(long, default_value = "out/study")]
-        out: std::path::PathBuf,
+        out: PathBuf,
         /// Coarse version (3×3 grids, few trials): a smoke test.
         #[arg(long)]
         quick: bool,
     },
 }
 
-fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+type Res = Result<(), Box<dyn std::error::Error>>;
+
+fn run(cli: Cli) -> Res {
     // progress bars only where someone watches: never on a pipe, a file or in the tests
     let progress = std::io::stderr().is_terminal();
     match cli.command {
         Command::Walk { ocp, vx, vy, wz, gait, duration, out, json } => {
-            use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
-            let ocp = match ocp {
-                OneOcp::Linear => OcpKind::Linear,
-                OneOcp::Nonlinear => OcpKind::NonLinear,
-                OneOcp::Footstep => OcpKind::Footstep,
-                OneOcp::DtOptim => OcpKind::DtOptim,
-            };
-            let gait = match gait {
-                GaitArg::Trot => GaitChoice::Trot,
-                GaitArg::Walk => GaitChoice::Walk,
-                GaitArg::Pace => GaitChoice::Pace,
-                GaitArg::Bound => GaitChoice::Bound,
-            };
-            if !gait.stabilised() {
-                eprintln!(
-                    "warning: no controller stabilises the {} gait yet; expect a fall within half a second",
-                    gait.name()
-                );
-            }
-            let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
-            let s = walk(&opts, progress)?;
-            if json {
-                say!("{}", serde_json::to_string(&s)?);
-            } else {
-                say!(
-                    "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms mean; wall {:.1} s",
-                    s.ocp,
-                    s.gait,
-                    s.command[0],
-                    s.command[1],
-                    s.command[2],
-                    if s.fell { "FELL after" } else { "did not fall in" },
-                    s.duration_s,
-                    if s.vel_err_mean.is_finite() {
-                        format!(
-                            "mean |v − v_cmd| {:.3} m/s, |ωz − ωz_cmd| {:.3} rad/s",
-                            s.vel_err_mean, s.yaw_rate_err_mean
-                        )
-                    } else {
-                        "no tracking error: the run ended before the ramp and 0.5 s of settling were over".to_string()
-                    },
-                    s.mpc_ms_mean,
-                    s.mpc_ms_max,
-                    s.wbc_ms_mean,
-                    s.wall_s
-                );
-                if let Some(f) = &s.failure {
-                    say!("the controller stopped the run: {f}");
-                }
-                let d = out.display();
-                say!("log: {d}/walk.csv, summary: {d}/summary.json");
-                say!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");
-            }
+            run_walk(ocp, [vx, vy, wz], gait, duration, out, json, progress)
         }
-        Command::Bench { ocp, trials, json } => {
-            if !json {
-                say!(
-                    "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10} {:>10} {:>10}",
-                    "ocp",
-                    "nodes",
-                    "nx",
-                    "solver",
-                    "trials",
-                    "mean ms",
-                    "min ms",
-                    "max ms"
-                );
-            }
-            for kind in ocp.kinds() {
-                let row = bench_ocp(kind, trials as usize)?;
-                if json {
-                    say!("{}", serde_json::to_string(&row)?);
-                } else {
-                    say!(
-                        "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10.4} {:>10.4} {:>10.4}",
-                        row.ocp,
-                        row.nodes,
-                        row.nx,
-                        row.solver,
-                        row.trials,
-                        row.mean_ms,
-                        row.min_ms,
-                        row.max_ms
-                    );
-                }
-            }
-        }
-        Command::QpCompare { vx, json } => {
-            let c = quadruped::baseline::compare_with_ddp(vx)?;
-            if json {
-                say!("{}", serde_json::to_string(&c)?);
-            } else {
-                say!(
-                    "vx = {:.3} m/s, {} nodes: force RMSE DDP vs QP = {:.3e} N (max {:.3e} N), DDP iterations {}",
-                    c.vx,
-                    c.nodes,
-                    c.rmse_n,
-                    c.max_abs_n,
-                    c.ddp_iters
-                );
-            }
-        }
-        Command::Region { plane, ocp, grid, out, json } => {
-            use quadruped::cli::region::{region, RegionOptions};
-            use quadruped::study::{Plane, RegionSettings};
-            let planes = match plane {
-                PlaneArg::VxVy => vec![Plane::VxVy],
-                PlaneArg::VxWz => vec![Plane::VxWz],
-                PlaneArg::Both => Plane::ALL.to_vec(),
-            };
-            let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
-            let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
-            let r = region(&opts, progress)?;
-            if json {
-                say!("{}", serde_json::to_string(&r.counts)?);
-            } else {
-                for c in &r.counts {
-                    say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
-                }
-                for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
-                    say!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
-                }
-                let list = |ext: &str| {
-                    let files = r.files.iter().filter(|f| f.extension().is_some_and(|e| e == ext));
-                    files.map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
-                };
-                say!("cells: {}; plots: {}", list("csv"), list("png"));
-            }
-        }
-        Command::Perturb { ocp, force, duration, out, json } => {
-            use quadruped::cli::perturb::perturb_all;
-            use quadruped::study::PerturbSettings;
-            let ocps = match ocp {
-                PushOcp::Footstep => vec![OcpKind::Footstep],
-                PushOcp::DtOptim => vec![OcpKind::DtOptim],
-                PushOcp::All => vec![OcpKind::Footstep, OcpKind::DtOptim],
-            };
-            let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
-            let spinner = spinner(progress, "perturb: the push and the bisection of the largest push survived");
-            let runs = perturb_all(&ocps, &settings, &out)?;
-            spinner.finish_and_clear();
-            if json {
-                say!("{}", serde_json::to_string(&runs)?);
-            } else {
-                for r in &runs {
-                    say!(
-                        "{:<10} push {force:.0} N × {:.0} ms: {}; peak |vy| {:.3} m/s; longest stance after the push {:.3} s (nominal {:.3}); largest push survived {:.0} ± {:.0} N (Δv {:.2} m/s)",
-                        r.ocp,
-                        duration * 1e3,
-                        if r.fell { "FELL" } else { "recovered" },
-                        r.peak_lateral_velocity,
-                        r.longest_stance_after_push,
-                        r.nominal_stance,
-                        r.max_survived,
-                        r.resolution,
-                        r.max_survived_dv
-                    );
-                }
-                let d = out.display();
-                say!("plots: {d}/perturb_angles.png, {d}/perturb_velocity.png, {d}/perturb_stance.png");
-            }
-        }
+        Command::Bench { ocp, trials, json } => run_bench(ocp, trials, json),
+        Command::QpCompare { vx, json } => run_qp_compare(vx, json),
+        Command::Region { plane, ocp, grid, out, json } => run_region(plane, ocp, grid, out, json, progress),
+        Command::Perturb { ocp, force, duration, out, json } => run_perturb(ocp, force, duration, out, json, progress),
         Command::Study { out, quick } => {
             use quadruped::cli::study::{study, StudyOptions};
             // the study prints its stages on stderr in any case: a 20-minute run logs where it is
             study(&StudyOptions { out: out.clone(), quick }, true)?;
             say!("report: {}/report.md", out.display());
+            Ok(())
         }
+    }
+}
+
+fn run_walk(
+    ocp: OneOcp,
+    [vx, vy, wz]: [f64; 3],
+    gait: GaitArg,
+    duration: f64,
+    out: PathBuf,
+    json: bool,
+    progress: bool,
+) -> Res {
+    use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
+    let ocp = match ocp {
+        OneOcp::Linear => OcpKind::Linear,
+        OneOcp::Nonlinear => OcpKind::NonLinear,
+        OneOcp::Footstep => OcpKind::Footstep,
+        OneOcp::DtOptim => OcpKind::DtOptim,
+    };
+    let gait = match gait {
+        GaitArg::Trot => GaitChoice::Trot,
+        GaitArg::Walk => GaitChoice::Walk,
+        GaitArg::Pace => GaitChoice::Pace,
+        GaitArg::Bound => GaitChoice::Bound,
+    };
+    if !gait.stabilised() {
+        eprintln!("warning: no controller stabilises the {} gait yet; expect a fall within half a second", gait.name());
+    }
+    let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
+    let s = walk(&opts, progress)?;
+    if json {
+        say!("{}", serde_json::to_string(&s)?);
+    } else {
+        say!(
+            "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms mean; wall {:.1} s",
+            s.ocp,
+            s.gait,
+            s.command[0],
+            s.command[1],
+            s.command[2],
+            if s.fell { "FELL after" } else { "did not fall in" },
+            s.duration_s,
+            if s.vel_err_mean.is_finite() {
+                format!(
+                    "mean |v − v_cmd| {:.3} m/s, |ωz − ωz_cmd| {:.3} rad/s",
+                    s.vel_err_mean, s.yaw_rate_err_mean
+                )
+            } else {
+                "no tracking error: the run ended before the ramp and 0.5 s of settling were over".to_string()
+            },
+            s.mpc_ms_mean,
+            s.mpc_ms_max,
+            s.wbc_ms_mean,
+            s.wall_s
+        );
+        if let Some(f) = &s.failure {
+            say!("the controller stopped the run: {f}");
+        }
+        let d = out.display();
+        say!("log: {d}/walk.csv, summary: {d}/summary.json");
+        say!("plots: {d}/velocity.png, {d}/orientation.png, {d}/feet.png, {d}/forces.png");
+    }
+    Ok(())
+}
+
+fn run_bench(ocp: OcpArg, trials: u64, json: bool) -> Res {
+    if !json {
+        say!(
+            "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10} {:>10} {:>10}",
+            "ocp",
+            "nodes",
+            "nx",
+            "solver",
+            "trials",
+            "mean ms",
+            "min ms",
+            "max ms"
+        );
+    }
+    for kind in ocp.kinds() {
+        let row = bench_ocp(kind, trials as usize)?;
+        if json {
+            say!("{}", serde_json::to_string(&row)?);
+        } else {
+            say!(
+                "{:<10} {:>6} {:>4} {:>9} {:>7} {:>10.4} {:>10.4} {:>10.4}",
+                row.ocp,
+                row.nodes,
+                row.nx,
+                row.solver,
+                row.trials,
+                row.mean_ms,
+                row.min_ms,
+                row.max_ms
+            );
+        }
+    }
+    Ok(())
+}
+
+fn run_qp_compare(vx: f64, json: bool) -> Res {
+    let c = quadruped::baseline::compare_with_ddp(vx)?;
+    if json {
+        say!("{}", serde_json::to_string(&c)?);
+    } else {
+        say!(
+            "vx = {:.3} m/s, {} nodes: force RMSE DDP vs QP = {:.3e} N (max {:.3e} N), DDP iterations {}",
+            c.vx,
+            c.nodes,
+            c.rmse_n,
+            c.max_abs_n,
+            c.ddp_iters
+        );
+    }
+    Ok(())
+}
+
+fn run_region(plane: PlaneArg, ocp: OcpArg, grid: u64, out: PathBuf, json: bool, progress: bool) -> Res {
+    use quadruped::cli::region::{region, RegionOptions};
+    use quadruped::study::{Plane, RegionSettings};
+    let planes = match plane {
+        PlaneArg::VxVy => vec![Plane::VxVy],
+        PlaneArg::VxWz => vec![Plane::VxWz],
+        PlaneArg::Both => Plane::ALL.to_vec(),
+    };
+    let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
+    let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
+    let r = region(&opts, progress)?;
+    if json {
+        say!("{}", serde_json::to_string(&r.counts)?);
+    } else {
+        for c in &r.counts {
+            say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
+        }
+        for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
+            say!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
+        }
+        let list = |ext: &str| {
+            let files = r.files.iter().filter(|f| f.extension().is_some_and(|e| e == ext));
+            files.map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
+        };
+        say!("cells: {}; plots: {}", list("csv"), list("png"));
+    }
+    Ok(())
+}
+
+fn run_perturb(ocp: PushOcp, force: f64, duration: f64, out: PathBuf, json: bool, progress: bool) -> Res {
+    use quadruped::cli::perturb::perturb_all;
+    use quadruped::study::PerturbSettings;
+    let ocps = match ocp {
+        PushOcp::Footstep => vec![OcpKind::Footstep],
+        PushOcp::DtOptim => vec![OcpKind::DtOptim],
+        PushOcp::All => vec![OcpKind::Footstep, OcpKind::DtOptim],
+    };
+    let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
+    let spinner = spinner(progress, "perturb: the push and the bisection of the largest push survived");
+    let runs = perturb_all(&ocps, &settings, &out)?;
+    spinner.finish_and_clear();
+    if json {
+        say!("{}", serde_json::to_string(&runs)?);
+    } else {
+        for r in &runs {
+            say!(
+                "{:<10} push {force:.0} N × {:.0} ms: {}; peak |vy| {:.3} m/s; longest stance after the push {:.3} s (nominal {:.3}); largest push survived {:.0} ± {:.0} N (Δv {:.2} m/s)",
+                r.ocp,
+                duration * 1e3,
+                if r.fell { "FELL" } else { "recovered" },
+                r.peak_lateral_velocity,
+                r.longest_stance_after_push,
+                r.nominal_stance,
+                r.max_survived,
+                r.resolution,
+                r.max_survived_dv
+            );
+        }
+        let d = out.display();
+        say!("plots: {d}/perturb_angles.png, {d}/perturb_velocity.png, {d}/perturb_stance.png");
     }
     Ok(())
 }
