@@ -1,6 +1,8 @@
 //! `quadruped walk`: one closed-loop run in the built-in simulator, with a progress bar, a human
 //! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
+use super::args::{LINEAR_VELOCITY, WALK_DURATION, YAW_RATE};
+use super::output::{OutputError, Outputs};
 use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
@@ -32,6 +34,12 @@ impl GaitChoice {
             GaitChoice::Pace => "pace",
             GaitChoice::Bound => "bound",
         }
+    }
+    /// Whether some controller walks this gait for the 10 s of the main job: not yet the pace and
+    /// the bound, whose support line is far from the centre of mass (every OCP falls within
+    /// 0.5 s, docs/closed-loop.md).
+    pub fn stabilised(self) -> bool {
+        matches!(self, GaitChoice::Trot | GaitChoice::Walk)
     }
     /// The gait.
     pub fn gait(self) -> Result<Gait, String> {
@@ -91,17 +99,21 @@ pub struct WalkSummary {
     pub wall_s: f64,
 }
 
-/// Creates the output folder `dir` (and its parents), with an error naming it.
-pub fn create_out_dir(dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
-}
+/// The files `walk` writes into its output folder.
+pub const WALK_FILES: [&str; 6] =
+    ["walk.csv", "summary.json", "velocity.png", "orientation.png", "feet.png", "forces.png"];
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// failure never leaves a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
+/// failure never leaves a half-written file nor the temporary one; the error names `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let (dir, name) = match (path.parent(), path.file_name()) {
+        (Some(d), Some(n)) => (d, n.to_string_lossy().into_owned()),
+        _ => return Err(OutputError::NotInSet { path: path.to_path_buf() }),
+    };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let mut out = Outputs::prepare(dir, &[&name])?;
+    out.write(&name, bytes)?;
+    out.commit().map(|_| ())
 }
 
 const CSV_EVERY: usize = 10;
@@ -149,23 +161,39 @@ fn csv_row(out: &mut String, s: &LoopSample) {
     let _ = writeln!(out, ",{:.4},{:.4},{:.4}", s.command[0], s.command[1], s.command[2]);
 }
 
-/// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`].
+/// The walk's progress bar on stderr (drawn only on a terminal), in simulated milliseconds; hidden
+/// unless `show`.
+fn progress_bar(show: bool, duration: f64) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new((duration * 1000.0).round() as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("walk [{bar:40}] {msg}, {elapsed} elapsed, about {eta} left")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Runs the walk; writes `out/walk.csv`, `out/summary.json` and the plots of [`write_plots`], all
+/// or none: the targets are checked before the run, and nothing is left behind on an error.
+///
+/// `progress` shows a progress bar on stderr when it is a terminal.
 pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn std::error::Error>> {
-    if !(opts.duration.is_finite() && opts.duration > 0.0) {
-        return Err(format!("--duration must be positive, got {}", opts.duration).into());
+    WALK_DURATION.check("--duration", opts.duration, &opts.duration.to_string())?;
+    let bounds = [("--vx", LINEAR_VELOCITY), ("--vy", LINEAR_VELOCITY), ("--wz", YAW_RATE)];
+    for ((option, b), v) in bounds.into_iter().zip(opts.command) {
+        b.check(option, v, &v.to_string())?;
     }
-    if opts.command.iter().any(|c| !c.is_finite()) {
-        return Err("the velocity command must be finite".into());
-    }
-    create_out_dir(&opts.out)?;
+    let mut out = Outputs::prepare(&opts.out, &WALK_FILES)?;
     let config = LoopConfig::new(
         opts.ocp,
         opts.gait.gait()?,
         BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
         opts.duration,
     );
-    let ticks = (opts.duration * 1000.0).round() as u64;
-    let bar = if progress { indicatif::ProgressBar::new(ticks) } else { indicatif::ProgressBar::hidden() };
+    let bar = progress_bar(progress, opts.duration);
     let mut csv = csv_header();
     let mut trace = WalkTrace::default();
     let mut k = 0usize;
@@ -186,6 +214,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         k += 1;
         if k.is_multiple_of(100) {
             bar.set_position(k as u64);
+            bar.set_message(format!("{:.1} of {:.1} s simulated", k as f64 * 1e-3, opts.duration));
         }
     })?;
     bar.finish_and_clear();
@@ -204,8 +233,9 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         wbc_ms_mean: metrics.wbc_ms_mean,
         wall_s: t0.elapsed().as_secs_f64(),
     };
-    write_atomic(&opts.out.join("walk.csv"), csv.as_bytes())?;
-    write_atomic(&opts.out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    write_plots(&opts.out, &trace)?;
+    out.write("walk.csv", csv.as_bytes())?;
+    out.write("summary.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    write_plots(&mut out, &trace)?;
+    out.commit()?;
     Ok(summary)
 }
