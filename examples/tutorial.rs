@@ -1,4 +1,5 @@
 //! The code of the tutorial `docs/tutorial.md` ("write your own OCP"), run by `tests/tutorial.rs`.
+//! The page shows this whole file after these lines, in order, and the test checks that it does.
 //!
 //! `cargo run --release --example tutorial`
 
@@ -7,10 +8,10 @@ use ocp::core::{
     HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricData, ShootingProblem,
     StateManifold, VectorState,
 };
-use ocp::solvers::{DdpSolver, SolveStatus, Solver};
+use ocp::solvers::{DdpSolver, SolveStatus, Solver, VerboseCallback};
+use std::error::Error;
 use std::sync::Arc;
 
-// ANCHOR: model
 /// A cart on a rail with viscous drag: `x = (position, velocity)`, `u = (force)`,
 /// `x⁺ = (s + Δt·v, v + Δt·(u − c·v)/m)`, cost `½ q (s − s*)² + ½ r u²`.
 pub struct Cart {
@@ -80,9 +81,49 @@ impl ActionModel for Cart {
         d.lu[0] = self.r * u[0];
     }
 }
-// ANCHOR_END: model
 
-// ANCHOR: parametric
+/// Section 2: the derivative checker on the cart, as a model's own test would call it.
+fn check_the_cart() -> Result<(), Box<dyn Error>> {
+    let cart = Cart::new(1.0);
+    let report = check_action_model(&cart, &[0.2, -0.1], &[0.5], &CheckOptions::default())?;
+    report.assert_passed();
+    check_terminal_model(&cart, &[0.2, -0.1], &CheckOptions::default())?.assert_passed();
+    Ok(())
+}
+
+/// Section 3: sixty cart nodes, solved by FDDP with the verbose log on.
+fn solve_the_cart() -> Result<(DdpSolver, Arc<dyn ActionModel>), Box<dyn Error>> {
+    let model: Arc<dyn ActionModel> = Arc::new(Cart::new(1.0));
+    let x0 = DVector::from_vec(vec![0.0, 0.0]);
+    let problem = ShootingProblem::new(x0, vec![model.clone(); 60], model.clone())?;
+    let mut solver = DdpSolver::fddp(problem);
+    solver.add_callback(Box::new(VerboseCallback::default()));
+    let status = solver.solve(&[], &[], 50, false, None)?;
+    assert_eq!(status, SolveStatus::Converged);
+    let end = solver.xs().last().expect("non-empty");
+    println!("cart: {status:?} in {} iterations, ends at s = {:.3} m", solver.iterations(), end[0]);
+    // the MPC cycles below run quietly
+    solver.take_callbacks();
+    Ok((solver, model))
+}
+
+/// Section 4: ten MPC cycles warm-started from the shifted solution.
+fn run_mpc_cycles(solver: &mut DdpSolver, model: &Arc<dyn ActionModel>) -> Result<(), Box<dyn Error>> {
+    for _ in 0..10 {
+        // apply the first control (here: perfect model), shift, warm-start from the shifted solution
+        let x1 = solver.xs()[1].clone();
+        let mut xs = solver.xs()[1..].to_vec();
+        xs.push(xs.last().expect("non-empty").clone());
+        let mut us = solver.us()[1..].to_vec();
+        us.push(us.last().expect("non-empty").clone());
+        solver.problem_mut().circular_append(model.clone())?;
+        solver.problem_mut().set_x0(x1.as_slice())?;
+        let status = solver.solve(&xs, &us, 5, false, None)?;
+        assert!(status.converged() && solver.iterations() <= 3);
+    }
+    Ok(())
+}
+
 /// The same cart whose target `p = (s*)` is a static parameter of the state `y = (x, p)`.
 pub struct CartToTarget {
     cart: Cart,
@@ -122,43 +163,9 @@ impl ParametricActionModel for CartToTarget {
         d.luu[(0, 0)] = c.r;
     }
 }
-// ANCHOR_END: parametric
 
-pub fn main() -> Result<(), Box<dyn std::error::Error>> {
-    // ANCHOR: check
-    let cart = Cart::new(1.0);
-    let report = check_action_model(&cart, &[0.2, -0.1], &[0.5], &CheckOptions::default())?;
-    report.assert_passed();
-    check_terminal_model(&cart, &[0.2, -0.1], &CheckOptions::default())?.assert_passed();
-    // ANCHOR_END: check
-
-    // ANCHOR: solve
-    let model: Arc<dyn ActionModel> = Arc::new(cart);
-    let x0 = DVector::from_vec(vec![0.0, 0.0]);
-    let problem = ShootingProblem::new(x0, vec![model.clone(); 60], model.clone())?;
-    let mut solver = DdpSolver::fddp(problem);
-    let status = solver.solve(&[], &[], 50, false, None)?;
-    assert_eq!(status, SolveStatus::Converged);
-    let end = solver.xs().last().expect("non-empty");
-    println!("cart: {status:?} in {} iterations, ends at s = {:.3} m", solver.iterations(), end[0]);
-    // ANCHOR_END: solve
-
-    // ANCHOR: mpc
-    for _ in 0..10 {
-        // apply the first control (here: perfect model), shift, warm-start from the shifted solution
-        let x1 = solver.xs()[1].clone();
-        let mut xs = solver.xs()[1..].to_vec();
-        xs.push(xs.last().expect("non-empty").clone());
-        let mut us = solver.us()[1..].to_vec();
-        us.push(us.last().expect("non-empty").clone());
-        solver.problem_mut().circular_append(model.clone())?;
-        solver.problem_mut().set_x0(x1.as_slice())?;
-        let status = solver.solve(&xs, &us, 5, false, None)?;
-        assert!(status.converged() && solver.iterations() <= 3);
-    }
-    // ANCHOR_END: mpc
-
-    // ANCHOR: augmented
+/// Section 5: the target chosen by a bounded parameter-update node.
+fn choose_the_target() -> Result<(), Box<dyn Error>> {
     // y = (s, v, s*): one bounded update node chooses the target s* ∈ [0.5, 0.8], 60 hold nodes
     // keep it. Staying near the start is cheapest, so the optimum is the lower bound; the guess
     // u = 0 lies outside the box and the box solver projects it in first.
@@ -175,6 +182,12 @@ pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let target = solver.xs()[1][2];
     println!("augmented cart: {status:?}, chose s* = {target:.3} (bounds [0.5, 0.8])");
     assert!((0.5..=0.8).contains(&target));
-    // ANCHOR_END: augmented
     Ok(())
+}
+
+pub fn main() -> Result<(), Box<dyn Error>> {
+    check_the_cart()?;
+    let (mut solver, model) = solve_the_cart()?;
+    run_mpc_cycles(&mut solver, &model)?;
+    choose_the_target()
 }

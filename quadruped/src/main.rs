@@ -147,7 +147,7 @@ enum Command {
         /// Which OCP.
         #[arg(long, value_enum, default_value = "all")]
         ocp: OcpArg,
-        #[arg(long, default_value_t = 29, value_parser = clap::value_parser!(u64).range(2..=201),
+        #[arg(long, default_value_t = 29, allow_negative_numbers = true, value_parser = Whole(GRID),
               help = GRID.help("Points per axis (the original: 29)"))]
         grid: u64,
         /// Output folder.

@@ -262,7 +262,7 @@ fn params_load_from_json_and_reject_bad_values() {
     )
     .err()
     .unwrap();
-    assert!(e.to_string().contains("infeasible control bounds"), "{e}");
+    assert!(e.to_string().contains("the lower bound u_lb[0] = 0.03 is above the upper bound u_ub[0] = 0.02"), "{e}");
 }
 
 #[test]

@@ -45,7 +45,7 @@ fn bad_study_options_give_clear_errors() {
     let dir = std::env::temp_dir().join(format!("ocp-rs-bad-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let cases: [(&[&str], &str); 3] = [
-        (&["region", "--grid", "1"], "1 is not in 2..=201"),
+        (&["region", "--grid", "1"], "--grid must be within [2, 201], got 1"),
         (&["perturb", "--duration", "-1"], "duration must be positive"),
         (&["region", "--plane", "vy-wz"], "invalid value 'vy-wz'"),
     ];
