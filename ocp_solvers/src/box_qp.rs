@@ -130,7 +130,8 @@ impl BoxQp {
         for i in 0..n {
             x[i] = x[i].clamp(lb[i], ub[i]);
         }
-        let qscale = 1.0 + q.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        // NaN-aware norms: a NaN in q or the gradient never counts as converged
+        let qscale = 1.0 + crate::finite::max_abs(q);
         let mut info = BoxQpInfo { iterations: 0, converged: false, nfree: 0 };
         let mut f = Self::objective(h, q, x);
         for it in 0..=max_iter {
@@ -148,7 +149,7 @@ impl BoxQp {
                     self.free.push(i);
                 }
             }
-            let gnorm = self.free.iter().fold(0.0f64, |m, &i| m.max(self.g[i].abs()));
+            let gnorm = crate::finite::max_abs_all(self.free.iter().map(|&i| std::slice::from_ref(&self.g[i])));
             self.factor_free(h)?;
             info.iterations = it;
             info.nfree = self.free.len();
@@ -186,8 +187,9 @@ impl BoxQp {
                 alpha *= 0.5;
             }
             if !accepted {
-                // No progress possible at machine precision: the current point is optimal.
-                info.converged = true;
+                // No progress possible at machine precision: the current point is optimal, unless
+                // the gradient is not a number (then nothing was decided)
+                info.converged = gnorm.is_finite();
                 return Ok(info);
             }
         }

@@ -187,3 +187,12 @@ fn a_guess_declared_feasible_must_be_a_rollout() {
         assert_eq!(s.solve(&broken, &us, 10, false, None).unwrap(), SolveStatus::Converged);
     }
 }
+
+#[test]
+fn the_box_qp_never_reports_convergence_on_nan() {
+    let h = DMatrix::from_row_slice(2, 2, &[2.0, 0.0, 0.0, 2.0]);
+    let mut qp = BoxQp::new(2);
+    let mut x = [0.0, 0.0];
+    let r = qp.solve(&h, &[f64::NAN, 0.0], &[-1.0, -1.0], &[1.0, 1.0], &mut x, 20, 1e-12);
+    assert!(!matches!(r, Ok(BoxQpInfo { converged: true, .. })), "{r:?}");
+}
