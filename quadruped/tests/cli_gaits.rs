@@ -1,22 +1,8 @@
 //! The gaits no controller stabilises yet (pace, bound) are marked in `walk --help` and warned
 //! about when chosen.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn quadruped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadruped")).args(args).output().unwrap()
-}
-
-fn fresh_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ocp-cli-gaits-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+mod cli_support;
+use cli_support::{fresh_dir, quadruped, text};
 
 #[test]
 fn pace_and_bound_are_marked_in_the_help_and_warned_about() {
@@ -27,7 +13,7 @@ fn pace_and_bound_are_marked_in_the_help_and_warned_about() {
     }
     let trot = help.lines().find(|l| l.trim_start().starts_with("- trot:")).unwrap_or("");
     assert!(!trot.is_empty() && !trot.contains("no controller"), "{help}");
-    let dir = fresh_dir("pace");
+    let dir = fresh_dir("cli-gaits", "pace");
     let out = quadruped(&["walk", "--gait", "pace", "--duration", "0.2", "--out", dir.to_str().unwrap()]);
     let err = text(&out.stderr);
     assert!(err.contains("warning: no controller stabilises the pace gait yet"), "stderr: {err}");

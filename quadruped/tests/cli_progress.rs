@@ -1,25 +1,12 @@
 //! Long runs show progress on a terminal, and only there: pipes and tests see no progress bar.
 
-use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
-
-fn quadruped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadruped")).args(args).output().unwrap()
-}
-
-fn fresh_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ocp-cli-progress-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+mod cli_support;
+use cli_support::{fresh_dir, quadruped, text};
+use std::process::{Command, Stdio};
 
 #[test]
 fn progress_shows_on_a_terminal_only() {
-    let dir = fresh_dir("progress");
+    let dir = fresh_dir("cli-progress", "progress");
     let d = dir.to_str().unwrap();
     let bin = env!("CARGO_BIN_EXE_quadruped");
     // `script` runs the walk on a pseudo-terminal; with --json the summary goes to stdout and the

@@ -1,25 +1,11 @@
 //! What the commands say: the walk summary and the files `region` wrote.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn quadruped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadruped")).args(args).output().unwrap()
-}
-
-fn fresh_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ocp-cli-words-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+mod cli_support;
+use cli_support::{fresh_dir, quadruped, text};
 
 #[test]
 fn the_walk_summary_says_did_not_fall() {
-    let dir = fresh_dir("summary");
+    let dir = fresh_dir("cli-words", "summary");
     let out = quadruped(&["walk", "--duration", "1", "--out", dir.to_str().unwrap()]);
     let stdout = text(&out.stdout);
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -32,7 +18,7 @@ fn the_walk_summary_says_did_not_fall() {
 
 #[test]
 fn region_names_the_files_it_wrote() {
-    let dir = fresh_dir("region");
+    let dir = fresh_dir("cli-words", "region");
     let d = dir.to_str().unwrap();
     let out = quadruped(&["region", "--plane", "vx-vy", "--ocp", "linear", "--grid", "2", "--out", d]);
     let stdout = text(&out.stdout);
