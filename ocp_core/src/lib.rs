@@ -15,7 +15,7 @@
 //! | run-time AVX2/FMA selection and 4-lane arithmetic for vectorised kernels | [`simd`] |
 //!
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
-//! solvers view them as faer matrices without copying.
+//! the solvers' kernels work on their contiguous slices without copying.
 
 #![deny(missing_docs)]
 

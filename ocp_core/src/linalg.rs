@@ -1,5 +1,5 @@
 //! Linear-algebra vocabulary shared by every crate: nalgebra dynamic vectors and matrices,
-//! column-major and contiguous (so solvers can view them as faer matrices without copying).
+//! column-major and contiguous (so the solvers' kernels work on their slices without copying).
 
 pub use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector, DVectorView, DVectorViewMut};
 
