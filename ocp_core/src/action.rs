@@ -88,7 +88,11 @@ impl ActionData {
     }
     /// The first block among `xnext`, `Fx` … `Luu` and the cost holding a NaN or an infinity.
     pub fn first_non_finite(&self) -> Option<DataBlock> {
-        DataBlock::ALL.into_iter().find(|&b| self.block(b).iter().any(|a| !a.is_finite()))
+        self.first_non_finite_among(&DataBlock::ALL)
+    }
+    /// The first of `blocks` holding a NaN or an infinity.
+    pub fn first_non_finite_among(&self, blocks: &[DataBlock]) -> Option<DataBlock> {
+        blocks.iter().copied().find(|&b| self.block(b).iter().any(|a| !a.is_finite()))
     }
     /// The entries of one block (column-major for the matrices).
     pub fn block(&self, block: DataBlock) -> &[f64] {

@@ -1,7 +1,7 @@
 //! Finiteness of solver iterates: NaN-aware norms and the diagnosis that names the node and block of a NaN/inf.
 
 use crate::solver::{NonFiniteQuantity, SolveStatus};
-use ocp_core::{ActionData, DataBlock, ShootingProblem};
+use ocp_core::{DataBlock, ShootingProblem};
 
 /// `max |vᵢ|`, NaN when any entry is NaN (`f64::max` would drop it).
 pub(crate) fn max_abs(v: &[f64]) -> f64 {
@@ -26,17 +26,13 @@ pub(crate) fn max_abs_all<'a>(vs: impl Iterator<Item = &'a [f64]>) -> f64 {
 /// The blocks a terminal node is asked for (its dynamics blocks are not used).
 const TERMINAL_BLOCKS: [DataBlock; 3] = [DataBlock::Cost, DataBlock::Lx, DataBlock::Lxx];
 
-fn first_in(d: &ActionData, blocks: &[DataBlock]) -> Option<DataBlock> {
-    blocks.iter().copied().find(|&b| d.block(b).iter().any(|a| !a.is_finite()))
-}
-
 /// The first node (in node order, terminal last) whose `calc` values (`xnext`, cost) at the
 /// iterate are not finite.
 pub(crate) fn non_finite_value(problem: &ShootingProblem) -> Option<SolveStatus> {
     let t_end = problem.horizon();
     (0..t_end)
-        .find_map(|k| first_in(problem.running_data(k), &DataBlock::VALUES).map(|b| (k, b)))
-        .or_else(|| first_in(problem.terminal_data(), &[DataBlock::Cost]).map(|b| (t_end, b)))
+        .find_map(|k| problem.running_data(k).first_non_finite_among(&DataBlock::VALUES).map(|b| (k, b)))
+        .or_else(|| problem.terminal_data().first_non_finite_among(&[DataBlock::Cost]).map(|b| (t_end, b)))
         .map(|(node, b)| SolveStatus::NonFinite { node, quantity: NonFiniteQuantity::Model(b) })
 }
 
@@ -46,9 +42,9 @@ pub(crate) fn non_finite_block(problem: &ShootingProblem, hint: usize) -> Option
     let t_end = problem.horizon();
     let at = |k: usize| {
         let found = if k == t_end {
-            first_in(problem.terminal_data(), &TERMINAL_BLOCKS)
+            problem.terminal_data().first_non_finite_among(&TERMINAL_BLOCKS)
         } else {
-            first_in(problem.running_data(k), &DataBlock::ALL)
+            problem.running_data(k).first_non_finite()
         };
         found.map(|b| SolveStatus::NonFinite { node: k, quantity: NonFiniteQuantity::Model(b) })
     };

@@ -209,14 +209,12 @@ impl DdpSolver {
         w.xs[0].copy_from(problem.x0());
         for k in 0..problem.horizon() {
             let d = problem.calc_trial(k, w.xs[k].as_slice(), w.us[k].as_slice());
-            if let Some(b) = DataBlock::VALUES.into_iter().find(|&b| d.block(b).iter().any(|a| !a.is_finite())) {
+            if let Some(b) = d.first_non_finite_among(&DataBlock::VALUES) {
                 let last = w.xs[k].clone_owned();
                 w.xs[k + 1..].iter_mut().for_each(|x| x.copy_from(&last));
                 return Err(SolveStatus::NonFinite { node: k, quantity: NonFiniteQuantity::Model(b) });
             }
-            let (xk, xnext) = w.xs.split_at_mut(k + 1);
-            let _ = xk;
-            xnext[0].copy_from(&d.xnext);
+            w.xs[k + 1].copy_from(&d.xnext);
         }
         Ok(())
     }
