@@ -6,6 +6,7 @@
 //! |---|---|
 //! | [`Solver`], [`SolveStatus`] | the interface: warm-started solve, trajectory, gains, measures |
 //! | [`DdpSolver`], [`SolverKind`] | the DDP family (DDP, FDDP, box-DDP, box-FDDP) on one engine |
+//! | [`riccati`] | the linear-quadratic layer: one knot's backward and forward step (tuned and reference), fixed shapes |
 //! | [`BoxQp`] | projected-Newton box QP, the per-node subproblem of the box solvers |
 //! | [`KktSolver`] | dense whole-trajectory Newton step, the reference of the tests |
 //! | [`Callback`], [`VerboseCallback`], [`SolverLog`] | per-iteration reporting |
@@ -20,6 +21,7 @@ mod finite;
 mod kernels;
 mod kkt;
 mod options;
+pub mod riccati;
 mod solver;
 
 pub use box_qp::{BoxQp, BoxQpInfo, NotPositiveDefinite};

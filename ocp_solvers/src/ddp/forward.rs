@@ -2,59 +2,7 @@
 
 use super::workspace::Workspace;
 use super::DdpSolver;
-use crate::kernels::{dispatch, gemm, Arith, Init};
-use ocp_core::{DMatrix, DVector, DataBlock};
-
-/// `u = ū − α·k − K·dx`.
-#[inline(always)]
-fn control_generic<A: Arith>(
-    u: &mut DVector<f64>,
-    us: &DVector<f64>,
-    kff: &DVector<f64>,
-    kfb: &DMatrix<f64>,
-    dx: &DVector<f64>,
-    alpha: f64,
-) {
-    if u.len() == 12 && dx.len() == 12 {
-        // the sizes of the quadruped's OCPs: constant sizes through the inlined kernel
-        control_sized::<A>(u, us, kff, kfb, dx, alpha, 12, 12);
-    } else {
-        control_sized::<A>(u, us, kff, kfb, dx, alpha, u.len(), dx.len());
-    }
-}
-
-/// [`control_generic`] with `nu = u.len()` and `ndx = dx.len()` passed in (constants in the fast
-/// path; the kernel checks every slice length).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn control_sized<A: Arith>(
-    u: &mut DVector<f64>,
-    us: &DVector<f64>,
-    kff: &DVector<f64>,
-    kfb: &DMatrix<f64>,
-    dx: &DVector<f64>,
-    alpha: f64,
-    nu: usize,
-    ndx: usize,
-) {
-    let u = u.as_mut_slice();
-    for ((ui, &ui0), &ki) in u.iter_mut().zip(us.as_slice()).zip(kff.as_slice()) {
-        *ui = A::madd(-alpha, ki, ui0);
-    }
-    gemm::<A>(u, nu, Init::Acc, kfb.as_slice(), nu, dx.as_slice(), ndx, nu, ndx, 1, -1.0, false);
-}
-dispatch!(
-    control,
-    fn(
-        u: &mut DVector<f64>,
-        us: &DVector<f64>,
-        kff: &DVector<f64>,
-        kfb: &DMatrix<f64>,
-        dx: &DVector<f64>,
-        alpha: f64,
-    ) -> (),
-    control_generic
-);
+use ocp_core::DataBlock;
 
 impl DdpSolver {
     /// Rolls out the trial `û_t = ū_t − α·k_t − K_t·(x̂_t ⊖ x̄_t)` (clamped into the bounds by
@@ -70,7 +18,7 @@ impl DdpSolver {
         let boxed = self.kind.boxed();
         let close = !fddp || self.is_feasible || alpha == 1.0;
         let Self { problem, w, .. } = self;
-        let Workspace { xs, us, xs_try, us_try, fs, kfb, kff, vxx, dx, dx2, .. } = w;
+        let Workspace { xs, us, xs_try, us_try, fs, kfb, kff, vxx, dx, dx2, kernels, .. } = w;
         let state = problem.state().clone();
         let t_end = problem.horizon();
         if close {
@@ -85,7 +33,14 @@ impl DdpSolver {
         for t in 0..t_end {
             state.diff(xs[t].as_slice(), xs_try[t].as_slice(), dx.as_mut_slice());
             let u = &mut us_try[t];
-            control(u, &us[t], &kff[t], &kfb[t], dx, alpha);
+            kernels.control(
+                u.as_mut_slice(),
+                us[t].as_slice(),
+                kff[t].as_slice(),
+                kfb[t].as_slice(),
+                dx.as_slice(),
+                alpha,
+            );
             if boxed {
                 if let Some(b) = problem.running_model(t).control_bounds() {
                     b.clamp(u.as_mut_slice());

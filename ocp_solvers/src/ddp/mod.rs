@@ -2,7 +2,6 @@
 //! forward pass (gap handling), the acceptance test and the gains (box QP).
 
 mod backward;
-mod decoupled;
 mod forward;
 mod workspace;
 
@@ -118,6 +117,14 @@ impl DdpSolver {
     /// Box-FDDP.
     pub fn box_fddp(problem: ShootingProblem) -> Self {
         Self::new(SolverKind::BoxFddp, problem)
+    }
+    /// Registers a node shape whose Riccati kernels run with constant sizes (see
+    /// [`crate::riccati::FixedShape`]); `None` (a CPU without AVX2 + FMA) changes nothing. The
+    /// results are the same bit for bit; only the time changes.
+    pub fn add_fixed_shape(&mut self, shape: Option<crate::riccati::FixedShape>) {
+        if let Some(s) = shape {
+            self.w.kernels.add_fixed_shape(s);
+        }
     }
     /// The algorithm.
     pub fn kind(&self) -> SolverKind {

@@ -1,64 +1,7 @@
 //! Preallocated buffers of the DDP family, sized per node from the problem's shapes.
 
-use super::decoupled::DecoupledControls;
-use crate::box_qp::BoxQp;
+use crate::riccati::{KnotKernels, StageFactor};
 use ocp_core::{DMatrix, DVector, ShootingProblem};
-
-/// Largest `nu` handled by the register-panel gains (larger nodes use the column kernels).
-pub(crate) const MAX_REGISTER_NU: usize = 24;
-
-/// Buffers of one running node with `nu` controls.
-pub(crate) struct NodeWork {
-    pub nu: usize,
-    /// `[Fx Fu]ᵀ`, `(ndx + nu) × ndx`.
-    pub fxfut: DMatrix<f64>,
-    /// `V'xx·[Fx Fu]`.
-    pub w: DMatrix<f64>,
-    /// `[[Qxx, Qxu], [·, Quu]]`: the lower triangles of `Qxx` and `Quu` (from the 4-row block
-    /// at or above the diagonal) and the full `Qxu` block; `Qux` is not formed.
-    pub q: DMatrix<f64>,
-    /// `[Qx; Qu]`.
-    pub qv: DVector<f64>,
-    /// Regularised `Quu` (Cholesky factor for `nu` above the register kernels, or the box-QP
-    /// Hessian).
-    pub quu: DMatrix<f64>,
-    /// Cholesky factor of `Quu + shift·I` padded with an identity block to `nu` rounded up to a
-    /// multiple of 4 (`0 × 0` when `nu` exceeds the register kernels).
-    pub llt: DMatrix<f64>,
-    /// `[Qux | Qu]ᵀ`, then the transposed gains `[K | k]ᵀ`, `(ndx + 1) × nu` (only for `nu`
-    /// above the register kernels).
-    pub rt: DMatrix<f64>,
-    /// Box bounds on the step `δu`.
-    pub lb: DVector<f64>,
-    pub ub: DVector<f64>,
-    /// Scratch of size nu.
-    pub tmp: DVector<f64>,
-    /// Nonzero rows of each column of `[Fx Fu]` (bit `i` for row `i`), when `ndx` allows it.
-    pub masks: Vec<u64>,
-}
-
-impl NodeWork {
-    fn new(ndx: usize, nu: usize) -> Self {
-        Self {
-            nu,
-            fxfut: DMatrix::zeros(ndx + nu, ndx),
-            w: DMatrix::zeros(ndx, ndx + nu),
-            q: DMatrix::zeros(ndx + nu, ndx + nu),
-            qv: DVector::zeros(ndx + nu),
-            quu: DMatrix::zeros(nu, nu),
-            llt: if nu <= MAX_REGISTER_NU {
-                DMatrix::zeros(nu.div_ceil(4) * 4, nu.div_ceil(4) * 4)
-            } else {
-                DMatrix::zeros(0, 0)
-            },
-            rt: if nu <= MAX_REGISTER_NU { DMatrix::zeros(0, 0) } else { DMatrix::zeros(ndx + 1, nu) },
-            lb: DVector::zeros(nu),
-            ub: DVector::zeros(nu),
-            tmp: DVector::zeros(nu),
-            masks: vec![0; ndx + nu],
-        }
-    }
-}
 
 /// All buffers of a solve.
 pub(crate) struct Workspace {
@@ -73,13 +16,14 @@ pub(crate) struct Workspace {
     pub vxx: Vec<DMatrix<f64>>,
     pub kfb: Vec<DMatrix<f64>>,
     pub kff: Vec<DVector<f64>>,
-    pub nodes: Vec<NodeWork>,
+    /// The stage factors of the running nodes.
+    pub factors: Vec<StageFactor>,
     pub dx: DVector<f64>,
     pub dx2: DVector<f64>,
     pub xtmp: DVector<f64>,
-    pub boxqp: BoxQp,
-    /// The coupled controls of the node in the backward pass (sized for the largest node).
-    pub decoupled: DecoupledControls,
+    /// The Riccati step's kernels and shared buffers (kept across reshapes: it holds the
+    /// registered fixed shapes).
+    pub kernels: KnotKernels,
     /// Buffers of removed or reshaped nodes, reused when a node of that shape comes back (an MPC
     /// shifting a horizon of mixed node types reallocates nothing once every shape was seen).
     spare: Spare,
@@ -87,7 +31,7 @@ pub(crate) struct Workspace {
 
 /// The per-node buffers of one position.
 struct Slot {
-    work: NodeWork,
+    work: StageFactor,
     us: DVector<f64>,
     us_try: DVector<f64>,
     kfb: DMatrix<f64>,
@@ -97,7 +41,7 @@ struct Slot {
 impl Slot {
     fn new(ndx: usize, nu: usize) -> Self {
         Self {
-            work: NodeWork::new(ndx, nu),
+            work: StageFactor::new(ndx, nu),
             us: DVector::zeros(nu),
             us_try: DVector::zeros(nu),
             kfb: DMatrix::zeros(nu, ndx),
@@ -128,18 +72,17 @@ impl Workspace {
             vxx: vec![],
             kfb: vec![],
             kff: vec![],
-            nodes: vec![],
+            factors: vec![],
             dx: DVector::zeros(0),
             dx2: DVector::zeros(0),
             xtmp: DVector::zeros(0),
-            boxqp: BoxQp::new(0),
-            decoupled: DecoupledControls::new(0, 0),
+            kernels: KnotKernels::new(),
             spare: Spare::default(),
         }
     }
 
     fn swap_slot(&mut self, k: usize, slot: &mut Slot) {
-        std::mem::swap(&mut self.nodes[k], &mut slot.work);
+        std::mem::swap(&mut self.factors[k], &mut slot.work);
         std::mem::swap(&mut self.us[k], &mut slot.us);
         std::mem::swap(&mut self.us_try[k], &mut slot.us_try);
         std::mem::swap(&mut self.kfb[k], &mut slot.kfb);
@@ -147,7 +90,7 @@ impl Workspace {
     }
 
     fn take_spare_slot(&mut self, nu: usize) -> Slot {
-        match self.spare.slots.iter().position(|s| s.work.nu == nu) {
+        match self.spare.slots.iter().position(|s| s.work.nu() == nu) {
             Some(i) => self.spare.slots.swap_remove(i),
             None => Slot::new(self.ndx, nu),
         }
@@ -159,7 +102,9 @@ impl Workspace {
         let (t, nx, ndx) = (problem.horizon(), problem.nx(), problem.ndx());
         let mut changed = false;
         if nx != self.nx || ndx != self.ndx {
+            let kernels = std::mem::take(&mut self.kernels);
             *self = Self::empty();
+            self.kernels = kernels;
             self.nx = nx;
             self.ndx = ndx;
             self.dx = DVector::zeros(ndx);
@@ -183,9 +128,9 @@ impl Workspace {
                 self.vx.push(sp.tangents.pop().unwrap_or_else(|| DVector::zeros(ndx)));
                 self.vxx.push(sp.hessians.pop().unwrap_or_else(|| DMatrix::zeros(ndx, ndx)));
             }
-            while self.nodes.len() > t {
+            while self.factors.len() > t {
                 let slot = Slot {
-                    work: self.nodes.pop().expect("len > t"),
+                    work: self.factors.pop().expect("len > t"),
                     us: self.us.pop().expect("parallel"),
                     us_try: self.us_try.pop().expect("parallel"),
                     kfb: self.kfb.pop().expect("parallel"),
@@ -199,27 +144,22 @@ impl Workspace {
         for k in 0..t {
             let nu = problem.nu(k);
             max_nu = max_nu.max(nu);
-            if k >= self.nodes.len() {
+            if k >= self.factors.len() {
                 let slot = self.take_spare_slot(nu);
                 self.us.push(slot.us);
                 self.us_try.push(slot.us_try);
                 self.kfb.push(slot.kfb);
                 self.kff.push(slot.kff);
-                self.nodes.push(slot.work);
+                self.factors.push(slot.work);
                 changed = true;
-            } else if self.nodes[k].nu != nu {
+            } else if self.factors[k].nu() != nu {
                 let mut slot = self.take_spare_slot(nu);
                 self.swap_slot(k, &mut slot);
                 self.spare.slots.push(slot);
                 changed = true;
             }
         }
-        if max_nu > self.boxqp.capacity() {
-            self.boxqp = BoxQp::new(max_nu);
-        }
-        if max_nu > self.decoupled.capacity() {
-            self.decoupled = DecoupledControls::new(ndx, max_nu);
-        }
+        self.kernels.reserve(ndx, max_nu);
         changed
     }
 }

@@ -3,17 +3,9 @@
 //! baseline target. At the block sizes of optimal control (6–40) they beat general-purpose GEMM
 //! dispatch (faer: ~8 µs per 12×12 node here, these kernels ~1 µs; see `docs/solvers.md`).
 //!
-//! On CPUs with AVX-512F the dense `Q` products of 12-state, 12-control nodes have an 8-lane copy
-//! (`avx512.rs`), bit-identical to the 4-lane kernels.
-//!
 //! All matrices are column-major slices: entry `(i, j)` of an `r × c` matrix is `m[j·r + i]`.
 
 pub(crate) use ocp_core::simd::{fma_available, Arith, Fused, Plain};
-
-#[cfg(target_arch = "x86_64")]
-mod avx512;
-#[cfg(target_arch = "x86_64")]
-pub(crate) use avx512::{avx512_available, q_products_12};
 
 mod gemm;
 use gemm::extent;

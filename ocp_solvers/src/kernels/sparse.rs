@@ -1,6 +1,6 @@
 //! Products with a sparse right factor: `C = C₀ + A·B` where the nonzero rows of each column of
 //! `B` are given by a bitmask, so that the exact zeros of the dynamics Jacobians (identity-like
-//! `Fx`, the zero force columns of swing feet, the `[0 I]` rows of parameter-hold nodes) cost
+//! `Fx`, the zero columns of controls that do not act at a node, the `[0 I]` rows of parameter-hold nodes) cost
 //! nothing.
 //!
 //! Skipping a term `0·a` leaves an accumulator unchanged (`fma(0, a, s) = s` for finite `a`), so

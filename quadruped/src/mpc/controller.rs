@@ -284,8 +284,10 @@ impl Mpc {
         self.write_x0(input, &mut x0);
         let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal.clone())))?;
         let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
+        let mut solver = DdpSolver::new(kind, pb);
+        super::register_force_node_shapes(&mut solver);
         let mut horizon = Horizon {
-            solver: DdpSolver::new(kind, pb),
+            solver,
             entries,
             terminal,
             spares: Vec::new(),

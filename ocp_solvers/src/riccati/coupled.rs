@@ -5,19 +5,20 @@
 //! `K[j, :] = 0`, `k_j = Qu_j / (Luu_jj + shift)` with `Qu_j = Lu_j`,
 //!
 //! and the gains of the other (coupled) controls are those of the smaller problem with `u_j`
-//! removed. The force of a swing foot is such a control: half of the controls of a trot node.
-//! The backward pass forms `Q`, the gains and `Vxx` over the coupled controls only, gathered
+//! removed (e.g. the force of a contact that is open at this node). The step forms `Q`, the gains and `Vxx` over the coupled controls only, gathered
 //! here into contiguous blocks, and scatters the gains back. Every product then sums the same
 //! nonzero terms in the same order as over the whole node (the dropped terms are exact zeros),
 //! so the result is the same to the last bit (up to the sign of zero gains).
 
-use super::backward::{NodeBlocks, FAST, WIDE};
-use crate::kernels::{column_masks, dispatch, Arith};
+use super::knot::LqKnot;
+use crate::kernels::{column_masks, Arith};
 use ocp_core::{ActionData, DMatrix, DVector};
 
-/// The coupled controls of one node and their derivative blocks, gathered (buffers sized for
+/// The coupled controls of one knot and their derivative blocks, gathered (buffers sized for
 /// the largest node of the problem, reused node after node).
-pub(crate) struct DecoupledControls {
+pub(crate) struct CoupledBlocks {
+    /// State directions of the knots.
+    ndx: usize,
     /// Bit `j` set for a decoupled control `j`.
     alone: u64,
     /// Number of coupled controls.
@@ -34,10 +35,11 @@ pub(crate) struct DecoupledControls {
     pub kff: Vec<f64>,
 }
 
-impl DecoupledControls {
+impl CoupledBlocks {
     /// Buffers for nodes of `ndx` state directions and at most `max_nu` controls.
     pub fn new(ndx: usize, max_nu: usize) -> Self {
         Self {
+            ndx,
             alone: 0,
             nc: 0,
             fu: vec![0.0; ndx * max_nu],
@@ -50,15 +52,20 @@ impl DecoupledControls {
         }
     }
 
+    /// State directions of the knots these buffers hold.
+    pub fn ndx(&self) -> usize {
+        self.ndx
+    }
+
     /// Largest control count these buffers hold.
     pub fn capacity(&self) -> usize {
         self.lu.len()
     }
 
     /// The blocks of the reduced node: `d`'s state blocks and the gathered control blocks.
-    pub fn blocks<'a>(&'a self, d: &'a ActionData) -> NodeBlocks<'a> {
+    pub fn blocks<'a>(&'a self, d: &'a ActionData) -> LqKnot<'a> {
         let (ndx, nc) = (d.lx.len(), self.nc);
-        NodeBlocks {
+        LqKnot {
             fx: d.fx.as_slice(),
             fu: &self.fu[..ndx * nc],
             lx: d.lx.as_slice(),
@@ -75,24 +82,6 @@ impl DecoupledControls {
         let (nu, luu) = (d.lu.len(), d.luu.as_slice());
         bits(self.alone).all(|j| luu[j * nu + j] + shift >= f64::MIN_POSITIVE)
     }
-}
-
-/// `$body` with `$n`, `$m` bound to `(ndx, nu)`, as constants for the force nodes with footholds
-/// (and Δt) of the quadruped's OCPs (the short loops unroll), as the run-time values otherwise.
-macro_rules! with_node_shape {
-    ($ndx:expr, $nu:expr, |$n:ident, $m:ident| $body:expr) => {
-        match ($ndx, $nu) {
-            (n, FAST) if n == WIDE[0] => {
-                let ($n, $m) = (WIDE[0], FAST);
-                $body
-            }
-            (n, FAST) if n == WIDE[1] => {
-                let ($n, $m) = (WIDE[1], FAST);
-                $body
-            }
-            ($n, $m) => $body,
-        }
-    };
 }
 
 /// The indices of the set bits of `m`, increasing.
@@ -113,14 +102,8 @@ fn bits(mut m: u64) -> impl Iterator<Item = usize> {
 ///
 /// Requires `ndx ≤ MAX_SPARSE_ROWS` and `nu ≤` the capacity of `red`.
 #[inline(always)]
-fn split_controls_generic<A: Arith>(red: &mut DecoupledControls, masks: &mut [u64], d: &ActionData) -> bool {
-    with_node_shape!(d.lx.len(), d.lu.len(), |ndx, nu| split_controls_sized::<A>(red, masks, d, ndx, nu))
-}
-
-/// [`split_controls_generic`] with the sizes passed in.
-#[inline(always)]
 fn split_controls_sized<A: Arith>(
-    red: &mut DecoupledControls,
+    red: &mut CoupledBlocks,
     masks: &mut [u64],
     d: &ActionData,
     ndx: usize,
@@ -198,34 +181,20 @@ fn copy<A: Arith>(dst: &mut [f64], src: &[f64]) {
     }
 }
 
-dispatch!(
+step_kernel!(
     split_controls,
-    fn(red: &mut DecoupledControls, masks: &mut [u64], d: &ActionData) -> bool,
-    split_controls_generic
+    split_controls_fixed,
+    fn(red: &mut CoupledBlocks, masks: &mut [u64], d: &ActionData; ndx, nu) -> bool,
+    split_controls_sized
 );
 
 /// Scatters the gains of the coupled controls (in `red.kfb`, `red.kff`) into the node's `K`, `k`,
 /// sets `K[j, :] = 0`, `k_j = Qu_j·(Luu_jj + shift)⁻¹` for the decoupled ones, and returns
 /// `Σ_j Qu_j·k_j` over the whole node in index order (`qu_coupled`: `Qu` of the coupled controls).
-#[inline(always)]
-fn scatter_gains_generic<A: Arith>(
-    red: &DecoupledControls,
-    d: &ActionData,
-    qu_coupled: &[f64],
-    shift: f64,
-    kfb: &mut DMatrix<f64>,
-    kff: &mut DVector<f64>,
-) -> f64 {
-    with_node_shape!(d.lx.len(), d.lu.len(), |ndx, nu| scatter_gains_sized::<A>(
-        red, d, qu_coupled, shift, kfb, kff, ndx, nu
-    ))
-}
-
-/// [`scatter_gains_generic`] with the sizes passed in.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn scatter_gains_sized<A: Arith>(
-    red: &DecoupledControls,
+    red: &CoupledBlocks,
     d: &ActionData,
     qu_coupled: &[f64],
     shift: f64,
@@ -268,15 +237,18 @@ fn scatter_gains_sized<A: Arith>(
     }
     qu_k
 }
-dispatch!(
+step_kernel!(
     scatter_gains,
+    scatter_gains_fixed,
     fn(
-        red: &DecoupledControls,
+        red: &CoupledBlocks,
         d: &ActionData,
         qu_coupled: &[f64],
         shift: f64,
         kfb: &mut DMatrix<f64>,
-        kff: &mut DVector<f64>,
+        kff: &mut DVector<f64>;
+        ndx,
+        nu
     ) -> f64,
-    scatter_gains_generic
+    scatter_gains_sized
 );
