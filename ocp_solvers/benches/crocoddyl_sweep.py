@@ -1,4 +1,4 @@
-"""Crocoddyl's side of the size sweep (`cargo run --release -p ocp_solvers --example lqr_sweep`):
+"""Crocoddyl's side of the size sweep (`cargo run --release -p ocp_solvers --features sweep --example lqr_sweep`):
 one FDDP iteration on seeded random strictly convex LQRs (`ActionModelLQR`, the construction of
 `LqrModel::random`, other random numbers), T = 32, and on `ActionModelUnicycle`, T = 100, one
 thread. The Python call's own cost (`solve(maxiter=0)`: converting the lists of states and
@@ -9,7 +9,7 @@ run, on whatever core the caller pins (`taskset -c 1`), and print one JSON line 
 both minima and their ratio:
 
     python3 -m venv /tmp/V && /tmp/V/bin/pip install crocoddyl==3.2.1
-    cargo build --release -p ocp_solvers --example lqr_sweep
+    cargo build --release -p ocp_solvers --features sweep --example lqr_sweep
     OMP_NUM_THREADS=1 taskset -c 1 /tmp/V/bin/python ocp_solvers/benches/crocoddyl_sweep.py \
         --rust target/release/examples/lqr_sweep --rounds 3
 """

@@ -3,7 +3,7 @@
 //! T = 100, timed in alternating batches; one JSON line per case.
 //!
 //! ```text
-//! cargo run --release -p ocp_solvers --example lqr_sweep -- [--json] [--fixed] [--batches N] [--only CASE]
+//! cargo run --release -p ocp_solvers --features sweep --example lqr_sweep -- [--json] [--fixed] [--batches N] [--only CASE]
 //! ```
 //!
 //! `--fixed` registers each LQR case's shape as a `FixedShape` (constant-size kernels) and times
