@@ -1,6 +1,7 @@
 //! Costs `ℓ(x, u)` and the residual cost `a(r(x, u))`.
 
 use crate::activation::Activation;
+use crate::gauss_newton::{add_gradient, add_hessian_block};
 use crate::residual::{Residual, ResidualData};
 use ocp_core::{workspace, ActionData, DMatrix, DVector, Location, OcpError, Result, StateManifold};
 use std::any::Any;
@@ -148,12 +149,13 @@ impl Cost for ResidualCost {
         self.residual.calc_diff(&mut ws.res, x, u);
         self.activation.calc_diff(ws.res.r.as_slice(), &mut ws.ar, &mut ws.arr);
         let res = &ws.res;
-        out.lx.gemv_tr(w, &res.rx, &ws.ar, 1.0);
-        out.lu.gemv_tr(w, &res.ru, &ws.ar, 1.0);
-        ws.arr_rx.gemm(1.0, &ws.arr, &res.rx, 0.0);
-        ws.arr_ru.gemm(1.0, &ws.arr, &res.ru, 0.0);
-        out.lxx.gemm_tr(w, &res.rx, &ws.arr_rx, 1.0);
-        out.lxu.gemm_tr(w, &res.rx, &ws.arr_ru, 1.0);
-        out.luu.gemm_tr(w, &res.ru, &ws.arr_ru, 1.0);
+        let [bx, bu] = self.residual.jacobian_blocks();
+        let diagonal = self.activation.has_diagonal_hessian();
+        add_gradient(out.lx, w, bx, &res.rx, &ws.ar);
+        add_gradient(out.lu, w, bu, &res.ru, &ws.ar);
+        let (x, u) = ((bx, &res.rx), (bu, &res.ru));
+        add_hessian_block(out.lxx, w, x, x, &ws.arr, diagonal, &mut ws.arr_rx);
+        add_hessian_block(out.lxu, w, x, u, &ws.arr, diagonal, &mut ws.arr_ru);
+        add_hessian_block(out.luu, w, u, u, &ws.arr, diagonal, &mut ws.arr_ru);
     }
 }

@@ -12,8 +12,9 @@
 //! | Crocoddyl's unicycle | `unicycle.rs` | [`Unicycle`] |
 //! | finite-difference derivatives of any model | `numdiff.rs` | [`NumDiffActionModel`] |
 //! | activations `a(r)` | `activation/` | [`Activation`], [`QuadraticActivation`], [`WeightedQuadraticActivation`], [`QuadraticBarrierActivation`], [`SmoothAbsActivation`] |
-//! | residuals `r(x, u)` | `residual/` | [`Residual`], [`ResidualData`], [`StateResidual`], [`ControlResidual`], [`LinearResidual`] |
+//! | residuals `r(x, u)` and the structure of their Jacobians | `residual/` | [`Residual`], [`ResidualData`], [`JacobianBlock`], [`StateResidual`], [`ControlResidual`], [`LinearResidual`] |
 //! | costs, `ℓ = a(r(x, u))` | `cost.rs` | [`Cost`], [`CostData`], [`CostDerivatives`], [`ResidualCost`] |
+//! | the Gauss–Newton products `Rᵀa_r`, `RaᵀA_rr Rb` of a residual cost | `gauss_newton.rs` | |
 //! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
 //! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
 //!
@@ -35,6 +36,7 @@
 pub mod activation;
 pub mod cost;
 pub mod cost_sum;
+mod gauss_newton;
 pub mod integrator;
 pub mod lqr;
 pub mod numdiff;
@@ -53,5 +55,5 @@ pub use integrator::{
 };
 pub use lqr::LqrModel;
 pub use numdiff::NumDiffActionModel;
-pub use residual::{ControlResidual, LinearResidual, Residual, ResidualData, StateResidual};
+pub use residual::{ControlResidual, JacobianBlock, LinearResidual, Residual, ResidualData, StateResidual};
 pub use unicycle::Unicycle;

@@ -243,3 +243,43 @@ fn stage_costs_tracking_validates_sizes() {
     let err = StageCosts::new(CostSum::new(state(), 2), CostSum::new(state(), 1)).err().unwrap();
     assert!(err.to_string().contains("terminal cost nu"), "{err}");
 }
+
+/// Every residual's declared Jacobian structure holds at random points (a wrong declaration
+/// would make the residual cost skip a nonzero product), and the declarations are the useful
+/// ones: identity `Rx` on a vector space only.
+#[test]
+fn declared_jacobian_blocks_hold_at_random_points() {
+    use ocp_models::JacobianBlock::{General, Identity, Zero};
+    let s = state();
+    let product: Arc<dyn StateManifold> = Arc::new(ocp_core::ProductState::augmented(Arc::new(VectorState::new(2)), 2));
+    let cases: Vec<(Arc<dyn Residual>, [JacobianBlock; 2])> = vec![
+        (
+            Arc::new(StateResidual::new(s.clone(), DVector::from_vec(vec![0.1, -0.2, 0.3, 0.4]), NU).unwrap()),
+            [Identity, Zero],
+        ),
+        (
+            Arc::new(StateResidual::new(product, DVector::from_vec(vec![0.3, 0.1, -0.2, 0.5]), 1).unwrap()),
+            [General, Zero],
+        ),
+        (Arc::new(ControlResidual::new(s.clone(), DVector::from_vec(vec![0.5, -1.0, 2.0])).unwrap()), [Zero, Identity]),
+        (linear(5, 1), [General, General]),
+    ];
+    let mut r = rng(11);
+    for (k, (res, want)) in cases.into_iter().enumerate() {
+        assert_eq!(res.jacobian_blocks(), want, "residual {k}");
+        let mut d = res.create_data();
+        for _ in 0..5 {
+            let x = res.state().random(&mut r);
+            let u = random_vec(&mut r, res.nu(), 2.0);
+            res.calc(&mut d, x.as_slice(), u.as_slice());
+            res.calc_diff(&mut d, x.as_slice(), u.as_slice());
+            for (block, m) in want.iter().zip([&d.rx, &d.ru]) {
+                match block {
+                    Zero => assert_eq!(m.amax(), 0.0, "residual {k}: a zero block is not zero"),
+                    Identity => assert_eq!(*m, DMatrix::identity(m.nrows(), m.ncols()), "residual {k}"),
+                    General => {}
+                }
+            }
+        }
+    }
+}

@@ -24,6 +24,12 @@ pub trait StateManifold: Send + Sync + Debug {
     fn ndx(&self) -> usize;
     /// The neutral point.
     fn zero(&self) -> DVector<f64>;
+    /// True when this is `ℝⁿ` itself: `x ⊕ dx = x + dx`, `x1 ⊖ x0 = x1 − x0`, so that
+    /// `∂(x1 ⊖ x0)/∂x1 = I` (residuals use it to skip products with identity Jacobians).
+    /// Default `false`.
+    fn is_vector_space(&self) -> bool {
+        false
+    }
     /// A random point drawn from `rng` (seed it for reproducible tests).
     fn random(&self, rng: &mut dyn RngCore) -> DVector<f64>;
     /// `out = x ⊕ dx`.

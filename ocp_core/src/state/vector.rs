@@ -26,6 +26,9 @@ impl StateManifold for VectorState {
     fn ndx(&self) -> usize {
         self.n
     }
+    fn is_vector_space(&self) -> bool {
+        true
+    }
     fn zero(&self) -> DVector<f64> {
         DVector::zeros(self.n)
     }

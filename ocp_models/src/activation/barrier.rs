@@ -57,6 +57,9 @@ impl QuadraticBarrierActivation {
 }
 
 impl Activation for QuadraticBarrierActivation {
+    fn has_diagonal_hessian(&self) -> bool {
+        true
+    }
     fn nr(&self) -> usize {
         self.lb.len()
     }

@@ -30,6 +30,11 @@ pub trait Activation: Send + Sync + Debug {
     fn nr(&self) -> usize;
     /// `a(r)`.
     fn calc(&self, r: &[f64]) -> f64;
+    /// True when `∂²a/∂r²` is diagonal at every `r` (a separable activation); costs then scale
+    /// rows instead of multiplying by the Hessian. Default `false`.
+    fn has_diagonal_hessian(&self) -> bool {
+        false
+    }
     /// Gradient `ar = ∂a/∂r` (size `nr`) and Hessian `arr = ∂²a/∂r²` (`nr × nr`, fully
     /// overwritten).
     fn calc_diff(&self, r: &[f64], ar: &mut DVector<f64>, arr: &mut DMatrix<f64>);

@@ -17,6 +17,9 @@ impl QuadraticActivation {
 }
 
 impl Activation for QuadraticActivation {
+    fn has_diagonal_hessian(&self) -> bool {
+        true
+    }
     fn nr(&self) -> usize {
         self.nr
     }

@@ -35,6 +35,9 @@ impl SmoothAbsActivation {
 }
 
 impl Activation for SmoothAbsActivation {
+    fn has_diagonal_hessian(&self) -> bool {
+        true
+    }
     fn nr(&self) -> usize {
         self.nr
     }

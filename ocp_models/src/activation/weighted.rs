@@ -26,6 +26,9 @@ impl WeightedQuadraticActivation {
 }
 
 impl Activation for WeightedQuadraticActivation {
+    fn has_diagonal_hessian(&self) -> bool {
+        true
+    }
     fn nr(&self) -> usize {
         self.w.len()
     }

@@ -1,6 +1,6 @@
 //! The control-regularisation residual.
 
-use super::{Residual, ResidualData};
+use super::{JacobianBlock, Residual, ResidualData};
 use ocp_core::{DVector, Location, Result, StateManifold};
 use std::sync::Arc;
 
@@ -40,6 +40,10 @@ impl Residual for ControlResidual {
     }
     fn is_affine(&self) -> bool {
         true
+    }
+    /// `Rx = 0`, `Ru = I`.
+    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
+        [JacobianBlock::Zero, JacobianBlock::Identity]
     }
     fn create_data(&self) -> ResidualData {
         let mut d = ResidualData::new(self.nr(), self.state.ndx(), self.nu());

@@ -19,6 +19,18 @@ use ocp_core::{DMatrix, DVector, StateManifold};
 use std::any::Any;
 use std::sync::Arc;
 
+/// What a residual's Jacobian block (`Rx` or `Ru`) is at every point, declared by
+/// [`Residual::jacobian_blocks`] so that costs skip the products with it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JacobianBlock {
+    /// Zero everywhere: the residual does not depend on these variables.
+    Zero,
+    /// The identity everywhere (the block is square).
+    Identity,
+    /// Anything else.
+    General,
+}
+
 /// Buffers of one residual evaluation, created by [`Residual::create_data`].
 ///
 /// Residuals with constant Jacobians write them once in `create_data` and leave them untouched
@@ -56,6 +68,12 @@ pub trait Residual: Send + Sync {
     /// on it is exact). Default `false`.
     fn is_affine(&self) -> bool {
         false
+    }
+    /// The structure of `[Rx, Ru]` at every point (default: both [`JacobianBlock::General`]).
+    /// A declaration the Jacobians do not satisfy gives wrong cost derivatives; the tests of
+    /// `ocp_models` check each residual's declaration against its computed Jacobians.
+    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
+        [JacobianBlock::General, JacobianBlock::General]
     }
     /// Buffers for this residual (constant Jacobians prefilled).
     fn create_data(&self) -> ResidualData {

@@ -1,6 +1,6 @@
 //! The state-tracking residual.
 
-use super::{Residual, ResidualData};
+use super::{JacobianBlock, Residual, ResidualData};
 use ocp_core::linalg::mview_mut;
 use ocp_core::{AssignOp, DVector, Location, Result, StateManifold};
 use std::sync::Arc;
@@ -42,10 +42,26 @@ impl Residual for StateResidual {
     fn nu(&self) -> usize {
         self.nu
     }
+    /// `Rx = I` on a vector space, `Ru = 0`.
+    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
+        let rx = if self.state.is_vector_space() { JacobianBlock::Identity } else { JacobianBlock::General };
+        [rx, JacobianBlock::Zero]
+    }
+    /// Buffers with `Rx = I` prefilled on a vector space (constant there).
+    fn create_data(&self) -> ResidualData {
+        let mut d = ResidualData::new(self.nr(), self.state.ndx(), self.nu);
+        if self.state.is_vector_space() {
+            d.rx.fill_with_identity();
+        }
+        d
+    }
     fn calc(&self, data: &mut ResidualData, x: &[f64], _u: &[f64]) {
         self.state.diff(self.xref.as_slice(), x, data.r.as_mut_slice());
     }
     fn calc_diff(&self, data: &mut ResidualData, x: &[f64], _u: &[f64]) {
+        if self.state.is_vector_space() {
+            return;
+        }
         self.state.jdiff(self.xref.as_slice(), x, None, Some(mview_mut(&mut data.rx)), AssignOp::Set);
     }
 }

@@ -1,0 +1,71 @@
+//! The Gauss–Newton products of a residual cost, `Rᵀ a_r` and `Raᵀ A_rr Rb`, skipping the
+//! residual Jacobian blocks declared zero or the identity and scaling rows for a diagonal
+//! activation Hessian. Every skipped term is an exact zero or a product by one, so the results
+//! equal the dense products.
+
+use crate::residual::JacobianBlock;
+use ocp_core::{DMatrix, DVector};
+
+/// `g += w·Rᵀ a` for the Jacobian block `r` of structure `block`.
+pub(crate) fn add_gradient(g: &mut DVector<f64>, w: f64, block: JacobianBlock, r: &DMatrix<f64>, a: &DVector<f64>) {
+    match block {
+        JacobianBlock::Zero => {}
+        JacobianBlock::Identity => g.axpy(w, a, 1.0),
+        JacobianBlock::General => g.gemv_tr(w, r, a, 1.0),
+    }
+}
+
+/// One Jacobian block and its structure.
+pub(crate) type Block<'a> = (JacobianBlock, &'a DMatrix<f64>);
+
+/// `h += w·Raᵀ A Rb` with `A = arr` (diagonal when `diagonal`); `scratch` holds `A·Rb`
+/// (`nr × cols(Rb)`).
+pub(crate) fn add_hessian_block(
+    h: &mut DMatrix<f64>,
+    w: f64,
+    (ba, ra): Block,
+    (bb, rb): Block,
+    arr: &DMatrix<f64>,
+    diagonal: bool,
+    scratch: &mut DMatrix<f64>,
+) {
+    use JacobianBlock::{General, Identity, Zero};
+    match (ba, bb) {
+        (Zero, _) | (_, Zero) => {}
+        (Identity, Identity) if diagonal => {
+            for i in 0..h.nrows() {
+                h[(i, i)] += w * arr[(i, i)];
+            }
+        }
+        (Identity, Identity) => {
+            for (hij, aij) in h.iter_mut().zip(arr.iter()) {
+                *hij += w * aij;
+            }
+        }
+        _ => {
+            // S = A·Rb
+            let s: &DMatrix<f64> = match bb {
+                Identity => arr,
+                _ if diagonal => {
+                    for j in 0..rb.ncols() {
+                        for i in 0..rb.nrows() {
+                            scratch[(i, j)] = arr[(i, i)] * rb[(i, j)];
+                        }
+                    }
+                    scratch
+                }
+                _ => {
+                    scratch.gemm(1.0, arr, rb, 0.0);
+                    scratch
+                }
+            };
+            if ba == General {
+                h.gemm_tr(w, ra, s, 1.0);
+            } else {
+                for (hij, sij) in h.iter_mut().zip(s.iter()) {
+                    *hij += w * sij;
+                }
+            }
+        }
+    }
+}
