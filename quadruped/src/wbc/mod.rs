@@ -26,6 +26,7 @@ mod pd;
 mod qp;
 mod settings;
 mod swing;
+mod swing_feet;
 
 pub use controller::{BaseReference, FootState, WbcInput, WbcOutput, WholeBodyController};
 pub use dense_qp::{DenseQp, QpReport};
@@ -35,3 +36,4 @@ pub use pd::JointPd;
 pub use qp::{ForceLimits, InverseDynamicsQp, ReducedQp, MAX_CONTACTS, MAX_TASK_ROWS};
 pub use settings::{TaskGains, WbcSettings};
 pub use swing::{bump, SwingLock, SwingParams, SwingSample, SwingTrajectory};
+pub use swing_feet::SwingFeet;
