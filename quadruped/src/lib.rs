@@ -6,7 +6,7 @@
 //! - [`baseline`]: the convex-MPC QP of paper ref. \[13\] (clarabel, hard friction cone) against the linear DDP OCP.
 //! - [`centroidal`]: the centroidal OCP models of the four controllers (linear, non-linear, footstep, Δt).
 //! - [`closed_loop`]: gait → footsteps → MPC → WBC → simulator, with metrics.
-//! - [`cli`]: the subcommands of the `quadruped` binary.
+//! - `cli` (feature `cli`, default): the subcommands of the `quadruped` binary.
 //! - [`mpc`]: the model predictive controller over the four OCPs.
 //! - [`robot`]: rigid-body model (kinematic tree, Solo-12 description), kinematics and dynamics.
 //! - [`study`]: the paper's experiments (viable regions, push recovery) and the study report.
@@ -15,6 +15,7 @@
 
 pub mod baseline;
 pub mod centroidal;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod closed_loop;
 pub mod mpc;

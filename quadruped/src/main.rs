@@ -4,8 +4,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use quadruped::cli::args::{
     Real, Whole, GRID, LINEAR_VELOCITY, PUSH_DURATION, PUSH_FORCE, TRIALS, WALK_DURATION, YAW_RATE,
 };
-use quadruped::cli::bench::bench_ocp;
 use quadruped::mpc::OcpKind;
+use quadruped::study::bench_ocp;
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,6 +1,7 @@
 //! `walk` writes its log and summary atomically and reports the fields the README promises.
 
-use quadruped::cli::walk::{walk, write_atomic, GaitChoice, WalkOptions};
+use quadruped::cli::output::write_atomic;
+use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
 use quadruped::mpc::OcpKind;
 
 #[test]

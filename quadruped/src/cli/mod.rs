@@ -1,7 +1,6 @@
 //! The `quadruped` command line: one file per subcommand.
 
 pub mod args;
-pub mod bench;
 pub mod output;
 pub mod perturb;
 pub mod plots;

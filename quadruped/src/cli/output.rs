@@ -182,3 +182,16 @@ impl Drop for Outputs {
         }
     }
 }
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
+/// failure never leaves a half-written file nor the temporary one; the error names `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let (dir, name) = match (path.parent(), path.file_name()) {
+        (Some(d), Some(n)) => (d, n.to_string_lossy().into_owned()),
+        _ => return Err(OutputError::NotInSet { path: path.to_path_buf() }),
+    };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let mut out = Outputs::prepare(dir, &[&name])?;
+    out.write(&name, bytes)?;
+    out.commit().map(|_| ())
+}

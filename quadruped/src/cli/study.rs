@@ -2,11 +2,11 @@
 //! the push experiment, written to `DIR/report.md` with the figures beside it. `--quick` runs a
 //! coarse version (the test suite's smoke test).
 
-use super::bench::bench_ocp;
 use super::output::{check, Outputs};
 use super::perturb::{perturb_all, PERTURB_FILES};
 use super::region::{region, region_files, RegionOptions};
 use crate::mpc::OcpKind;
+use crate::study::bench_ocp;
 use crate::study::{render_report, PerturbSettings, Plane, RegionSettings, StudyResults};
 use std::path::PathBuf;
 

@@ -2,14 +2,14 @@
 //! summary (or JSON), a CSV log and PNG plots written atomically to the output folder.
 
 use super::args::{LINEAR_VELOCITY, WALK_DURATION, YAW_RATE};
-use super::output::{OutputError, Outputs};
+use super::output::Outputs;
 use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
 use crate::planning::{BaseVelocity, Gait};
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// The gaits of the command line.
@@ -102,19 +102,6 @@ pub struct WalkSummary {
 /// The files `walk` writes into its output folder.
 pub const WALK_FILES: [&str; 6] =
     ["walk.csv", "summary.json", "velocity.png", "orientation.png", "feet.png", "forces.png"];
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// failure never leaves a half-written file nor the temporary one; the error names `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let (dir, name) = match (path.parent(), path.file_name()) {
-        (Some(d), Some(n)) => (d, n.to_string_lossy().into_owned()),
-        _ => return Err(OutputError::NotInSet { path: path.to_path_buf() }),
-    };
-    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
-    let mut out = Outputs::prepare(dir, &[&name])?;
-    out.write(&name, bytes)?;
-    out.commit().map(|_| ())
-}
 
 const CSV_EVERY: usize = 10;
 

@@ -22,7 +22,6 @@
 // Index loops mirror the algorithms' equations (rows, columns, bodies); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
-mod centroidal;
 mod cholesky;
 mod configuration;
 mod crba;
@@ -34,12 +33,12 @@ mod jacobian;
 mod kinematics;
 mod leg_ik;
 mod model;
+mod momentum;
 mod motion;
 mod rnea;
 mod se3;
 pub mod solo12;
 
-pub use centroidal::{center_of_mass, centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into};
 pub use cholesky::{cholesky_backward_in_place, cholesky_forward_in_place, cholesky_in_place, cholesky_solve_in_place};
 pub use configuration::{base_placement, integrate, neutral, write_base};
 pub use crba::crba;
@@ -54,6 +53,7 @@ pub use kinematics::{
 };
 pub use leg_ik::{KneeBend, LegGeometry};
 pub use model::{Body, Frame, JointType, Model, ModelBuilder, RevoluteSpec};
+pub use momentum::{center_of_mass, centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into};
 pub use motion::{Force, Motion};
 pub(crate) use rnea::nonlinear_effects_same_q;
 pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, rnea};

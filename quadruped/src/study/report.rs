@@ -3,8 +3,8 @@
 
 use super::perturb::{PerturbRun, PerturbSettings};
 use super::region::{axis_extents, Plane, RegionCell, RegionCount, RegionSettings};
+use super::table_one::BenchRow;
 use crate::baseline::QpComparison;
-use crate::cli::bench::BenchRow;
 use crate::mpc::OcpKind;
 use std::fmt::Write as _;
 

@@ -1,4 +1,4 @@
-//! `quadruped bench`: Table I of the paper — one DDP iteration of each OCP on the paper's setup.
+//! Table I of the paper (the `quadruped bench` command) — one DDP iteration of each OCP on the paper's setup.
 
 use crate::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
 use crate::planning::BaseVelocity;
