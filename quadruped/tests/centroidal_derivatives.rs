@@ -84,7 +84,7 @@ fn force_nodes_pass_the_derivative_checker_on_every_branch() {
             } else {
                 cone_inactive += 1
             }
-            let c = if layout.feet { [y[12 + 2 * i], y[13 + 2 * i]] } else { spec.feet[i] };
+            let c = StateLayout(layout).foothold(i).map_or(spec.feet[i], |c| [y[c.start], y[c.start + 1]]);
             let sh = ShoulderPenalty { weight: 1.0, d_lim: weights.d_lim, form: weights.shoulder_form };
             let (v, _, _) =
                 sh.eval(&Vector3::new(y[0], y[1], y[2]), &Vector3::new(y[3], y[4], y[5]), params.shoulders[i], c);
@@ -152,13 +152,15 @@ fn step_and_time_nodes_pass_the_derivative_checker() {
         assert_eq!(node.nu(), 2 * landing.len());
         let np = layout.np();
         let mut y: Vec<f64> = (0..12 + np).map(|_| r.random_range(-0.3..0.3)).collect();
-        if dt_layout {
-            y[12 + 8] = r.random_range(0.01..0.05);
+        let sl = StateLayout(layout);
+        if let Some(dti) = sl.dt() {
+            y[dti] = r.random_range(0.01..0.05);
         }
         let u: Vec<f64> = (0..node.nu()).map(|_| r.random_range(-0.3..0.3)).collect();
         for (l, pen) in probe.speed.iter().enumerate() {
             let i = landing[l];
-            if pen.eval(y[20], [y[12 + 2 * i], y[13 + 2 * i]], [u[2 * l], u[2 * l + 1]]).0 > 0.0 {
+            let (dti, c) = (sl.dt().expect("a speed penalty needs Δt"), sl.foothold(i).expect("footholds"));
+            if pen.eval(y[dti], [y[c.start], y[c.start + 1]], [u[2 * l], u[2 * l + 1]]).0 > 0.0 {
                 speed_active += 1;
             }
         }

@@ -5,6 +5,7 @@ use super::cone::FrictionCone;
 use super::dynamics::{CentroidalDynamics, Integration, LeverArm, StepJacobians};
 use super::params::CentroidalParams;
 use super::shoulder::{ShoulderForm, ShoulderPenalty};
+use super::state_layout::ParamLayout;
 use super::tracking::state_tracking;
 use nalgebra::Vector3;
 use ocp_core::{ParametricActionModel, ParametricData, StateManifold, VectorState};
@@ -62,27 +63,6 @@ impl Default for ForceWeights {
             heuristic: [0.3, 0.4],
             relative_forces: true,
         }
-    }
-}
-
-/// Which static parameters the node carries, in this order: the 8 foothold coordinates
-/// `(c_x, c_y)` of FL, FR, HL, HR, then the integration time `Δt`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub struct ParamLayout {
-    /// Footholds are parameters (footstep and Δt OCPs).
-    pub feet: bool,
-    /// The integration time is a parameter (Δt OCP).
-    pub dt: bool,
-}
-
-impl ParamLayout {
-    /// Number of parameters.
-    pub fn np(&self) -> usize {
-        8 * self.feet as usize + self.dt as usize
-    }
-    /// Index of `Δt` among the parameters.
-    pub fn dt_index(&self) -> Option<usize> {
-        self.dt.then_some(8 * self.feet as usize)
     }
 }
 

@@ -10,6 +10,7 @@
 //! | step and time nodes | `step_node.rs` | footstep, Δt |
 //! | flying-foot speed penalty (eqs. 11–12) | `speed.rs` | Δt |
 //! | state tracking (× Δt for the Δt OCP) | `tracking.rs` | all |
+//! | layout of the augmented state (footholds, Δt) | `state_layout.rs` | all |
 //!
 //! The linear OCP is [`ForceModel`] with [`LeverArm::Reference`] and implicit integration; the
 //! non-linear OCP uses [`LeverArm::State`]; the footstep OCP adds the footholds as parameters
@@ -22,13 +23,15 @@ mod force_model;
 mod params;
 mod shoulder;
 mod speed;
+mod state_layout;
 mod step_node;
 mod tracking;
 
 pub use cone::FrictionCone;
 pub use dynamics::{skew, CentroidalDynamics, Integration, LeverArm, StepJacobians};
-pub use force_model::{ForceModel, ForceNodeSpec, ForceWeights, ParamLayout};
+pub use force_model::{ForceModel, ForceNodeSpec, ForceWeights};
 pub use params::{CentroidalParams, ParamsError, FEET};
 pub use shoulder::{ShoulderEval, ShoulderForm, ShoulderPenalty};
 pub use speed::{quintic_velocity_coefficients, FootSpeedPenalty, SpeedEval, SPEED_ALPHAS};
+pub use state_layout::{ParamLayout, StateLayout};
 pub use step_node::{step_node, step_node_shared, time_node, time_node_shared, StepCost, TimeCost};

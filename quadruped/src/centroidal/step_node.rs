@@ -1,8 +1,8 @@
 //! Step nodes (foothold displacement) and time nodes (new integration time) of the footstep and
 //! Δt OCPs: [`ocp_core::ParameterUpdateNode`]s with the costs below.
 
-use super::force_model::ParamLayout;
 use super::speed::FootSpeedPenalty;
+use super::state_layout::ParamLayout;
 use super::tracking::state_tracking;
 use ocp_core::{ControlBounds, DMatrix, DVector, ParameterUpdate, ParameterUpdateNode, ParametricCost, ParametricData};
 use ocp_core::{OcpError, SharedCost, StateManifold, VectorState};

@@ -6,7 +6,7 @@ use super::layout::{horizon_layout_into, NodeKind};
 use super::settings::{MpcSettings, OcpKind};
 use crate::centroidal::{
     step_node_shared, time_node_shared, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm,
-    ParamLayout, StepCost, TimeCost,
+    ParamLayout, StateLayout, StepCost, TimeCost,
 };
 use crate::planning::Gait;
 use ocp_core::{DVector, HoldNode, Node, OcpError, SharedCost, ShootingProblem};
@@ -103,6 +103,11 @@ pub struct Mpc {
     settings: MpcSettings,
     layout: Vec<NodeKind>,
     horizon: Option<Horizon>,
+}
+
+/// The augmented state of `kind`'s OCP.
+fn state_layout(kind: OcpKind) -> StateLayout {
+    StateLayout(layout_of(kind))
 }
 
 fn layout_of(kind: OcpKind) -> ParamLayout {
@@ -235,18 +240,17 @@ impl Mpc {
     /// position in the air, which the previous cycle's landing point decided (a feedback loop;
     /// docs/closed-loop.md, "The start of a walk").
     fn write_x0(&self, input: &MpcInput, x0: &mut DVector<f64>) {
-        let pl = layout_of(self.settings.kind);
-        x0.as_mut_slice()[..12].copy_from_slice(&input.state);
-        if pl.feet {
-            let stance = input.gait.contacts(0);
-            for i in 0..4 {
-                let c = if stance[i] { input.feet[i] } else { self.settings.params.shoulders[i] };
-                x0[12 + 2 * i] = c[0];
-                x0[13 + 2 * i] = c[1];
+        let sl = state_layout(self.settings.kind);
+        x0.as_mut_slice()[sl.base()].copy_from_slice(&input.state);
+        let stance = input.gait.contacts(0);
+        for i in 0..4 {
+            if let Some(c) = sl.foothold(i) {
+                let p = if stance[i] { input.feet[i] } else { self.settings.params.shoulders[i] };
+                x0.as_mut_slice()[c].copy_from_slice(&p);
             }
         }
-        if let Some(i) = pl.dt_index() {
-            x0[12 + i] = self.settings.dt;
+        if let Some(i) = sl.dt() {
+            x0[i] = self.settings.dt;
         }
     }
 
@@ -271,7 +275,8 @@ impl Mpc {
 
     fn build(&mut self, input: &MpcInput) -> Result<(), OcpError> {
         let s = &self.settings;
-        let nx = 12 + layout_of(s.kind).np();
+        let sl = state_layout(s.kind);
+        let nx = sl.nx();
         let mut entries = VecDeque::with_capacity(self.layout.len() + 8);
         let mut nodes = Vec::with_capacity(self.layout.len());
         for kind in &self.layout {
@@ -299,14 +304,14 @@ impl Mpc {
         let (xs, us) = (&mut horizon.xs, &mut horizon.us);
         for kind in &self.layout {
             let mut x = horizon.x0.clone();
-            x.as_mut_slice()[..12].copy_from_slice(&input.references[kind.node()]);
+            x.as_mut_slice()[sl.base()].copy_from_slice(&input.references[kind.force_node()]);
             xs.push(x);
             let mut u = DVector::zeros(kind.nu());
             self.default_control(input, kind, &mut u);
             us.push(u);
         }
         let mut xt = horizon.x0.clone();
-        xt.as_mut_slice()[..12].copy_from_slice(&input.references[s.nodes]);
+        xt.as_mut_slice()[sl.base()].copy_from_slice(&input.references[s.nodes]);
         xs.push(xt);
         xs[0].copy_from(&horizon.x0);
         self.horizon = Some(horizon);
@@ -379,6 +384,7 @@ impl Mpc {
                 }
             }
             let nx = h.x0.len();
+            let sl = state_layout(self.settings.kind);
             while h.xs.len() < self.layout.len() + 1 {
                 h.xs.push(DVector::zeros(nx));
             }
@@ -387,11 +393,11 @@ impl Mpc {
                 match src {
                     Some(i) if have => h.xs[j].copy_from(&pxs[i]),
                     _ => {
-                        let k = self.layout.get(j).map(|l| l.node()).unwrap_or(self.settings.nodes);
+                        let k = self.layout.get(j).map(|l| l.force_node()).unwrap_or(self.settings.nodes);
                         if have {
-                            h.xs[j].as_mut_slice()[12..].copy_from_slice(&pxs[old].as_slice()[12..]);
+                            h.xs[j].as_mut_slice()[sl.params()].copy_from_slice(&pxs[old].as_slice()[sl.params()]);
                         }
-                        h.xs[j].as_mut_slice()[..12].copy_from_slice(&input.references[k]);
+                        h.xs[j].as_mut_slice()[sl.base()].copy_from_slice(&input.references[k]);
                     }
                 }
             }
@@ -479,6 +485,7 @@ impl Mpc {
     }
 
     fn output(&self, input: &MpcInput, status: SolveStatus, solve_ms: f64) -> MpcOutput {
+        let sl = state_layout(self.settings.kind);
         let h = self.horizon.as_ref().expect("solved");
         let (xs, us) = (h.solver.xs(), h.solver.us());
         let layout = &self.layout;
@@ -491,7 +498,7 @@ impl Mpc {
         for (j, node) in layout.iter().enumerate() {
             if matches!(node, NodeKind::Force(_)) {
                 let mut x = [0.0; 12];
-                x.copy_from_slice(&xs[j].as_slice()[..12]);
+                x.copy_from_slice(&xs[j].as_slice()[sl.base()]);
                 predicted.push(x);
                 let mut f = [0.0; 12];
                 f.copy_from_slice(us[j].as_slice());
@@ -499,21 +506,20 @@ impl Mpc {
             }
         }
         let mut x = [0.0; 12];
-        x.copy_from_slice(&xs[layout.len()].as_slice()[..12]);
+        x.copy_from_slice(&xs[layout.len()].as_slice()[sl.base()]);
         predicted.push(x);
-        let pl = layout_of(self.settings.kind);
         let mut footholds = input.targets[0];
-        if pl.feet {
-            for i in 0..4 {
+        for i in 0..4 {
+            if let Some(c) = sl.foothold(i) {
                 // the foothold held after the first step node moving this foot, else the current one
                 let after = layout.iter().position(|nd| matches!(nd, NodeKind::Step(_, l) if l[i]));
                 let y = &xs[after.map(|j| j + 1).unwrap_or(0)];
-                footholds[i] = [y[12 + 2 * i], y[13 + 2 * i]];
+                footholds[i].copy_from_slice(&y.as_slice()[c]);
             }
         }
-        let phase_dt = pl.dt.then(|| {
+        let phase_dt = sl.dt().map(|dti| {
             let after = layout.iter().position(|nd| matches!(nd, NodeKind::Time(1))).map(|j| j + 1).unwrap_or(0);
-            xs[after][20]
+            xs[after][dti]
         });
         let phase_dts = layout
             .iter()

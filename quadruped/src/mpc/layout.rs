@@ -16,7 +16,7 @@ pub enum NodeKind {
 
 impl NodeKind {
     /// The force-node index the node belongs to.
-    pub fn node(&self) -> usize {
+    pub fn force_node(&self) -> usize {
         match self {
             NodeKind::Force(k) | NodeKind::Step(k, _) | NodeKind::Time(k) => *k,
         }
@@ -24,7 +24,7 @@ impl NodeKind {
     /// The same node one MPC step later (index − 1), if it still exists (step and time nodes
     /// only exist before nodes `k ≥ 1`).
     pub fn shifted(&self) -> Option<NodeKind> {
-        let k = self.node().checked_sub(1)?;
+        let k = self.force_node().checked_sub(1)?;
         if k == 0 && !matches!(self, NodeKind::Force(_)) {
             return None;
         }
