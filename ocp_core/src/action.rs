@@ -1,5 +1,6 @@
 //! Discrete action models `x⁺ = f(x, u)`, `ℓ(x, u)` and their data (the model/data split).
 
+use crate::downcast::AsAnyMut;
 use crate::error::{check_finite, check_len, Location, OcpError, Result};
 use crate::linalg::{DMatrix, DVector};
 use crate::state::StateManifold;
@@ -277,7 +278,10 @@ const ZERO_CONTROLS: [f64; 64] = [0.0; 64];
 /// Contract: `calc_diff` is called right after `calc` at the same `(x, u)` and may reuse what
 /// `calc` cached in the data. Sizes are validated by the caller ([`crate::ShootingProblem`],
 /// the derivative checker); models may assume `x.len() == nx` and `u.len() == nu`.
-pub trait ActionModel: Send + Sync {
+///
+/// The supertrait [`AsAnyMut`] holds for every `'static` type, so no model implements it: it
+/// lets a problem update a model in place between solves ([`crate::ShootingProblem::update_model`]).
+pub trait ActionModel: AsAnyMut + Send + Sync {
     /// The state manifold of `x` (and of `x⁺`).
     fn state(&self) -> &Arc<dyn StateManifold>;
     /// Number of controls.

@@ -92,6 +92,23 @@ pub enum OcpError {
         /// Its upper bound.
         ub: f64,
     },
+    /// A model to update in place is shared: another `Arc` (e.g. a handle the caller kept) holds
+    /// it.
+    #[error("cannot update the model of {location} in place: it is shared (another Arc holds it)")]
+    SharedModel {
+        /// Where the model is.
+        location: Location,
+    },
+    /// A model to update in place is not of the type asked for.
+    #[error("cannot update the model of {location} in place: it is `{found}`, not a `{expected}`")]
+    ModelType {
+        /// Where the model is.
+        location: Location,
+        /// The type asked for.
+        expected: &'static str,
+        /// The model's name.
+        found: String,
+    },
     /// A node index past the horizon.
     #[error("node index {index} is out of range for a horizon of {horizon} nodes")]
     NodeOutOfRange {

@@ -7,7 +7,7 @@
 //! |---|---|
 //! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
 //! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
-//! | the shooting problem | [`ShootingProblem`], [`Node`] |
+//! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`AsAnyMut`] |
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
@@ -24,6 +24,7 @@ pub mod alloc_count;
 pub mod check;
 #[doc(hidden)]
 pub mod doc_support;
+pub mod downcast;
 pub mod error;
 pub mod linalg;
 pub mod parametric;
@@ -33,11 +34,12 @@ pub mod state;
 
 pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds, DataBlock, DataShape};
 pub use check::{check_action_model, check_state, check_terminal_model, BlockReport, CheckOptions, CheckReport};
+pub use downcast::AsAnyMut;
 pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{
     HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData,
-    ParametricShape, SharedCost,
+    ParametricShape,
 };
 pub use problem::{Node, ShootingProblem};
 pub use state::{ProductState, StateManifold, VectorState};

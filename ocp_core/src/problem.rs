@@ -3,6 +3,7 @@
 //! `J(xs, us) = Σ_{k<T} ℓ_k(x_k, u_k) + ℓ_T(x_T)` subject to `x_{k+1} = f_k(x_k, u_k)`.
 
 use crate::action::{check_point, ActionData, ActionModel};
+use crate::downcast::update_in_place;
 use crate::error::{check_finite, check_len, check_vector, Location, OcpError, Result};
 use crate::linalg::DVector;
 use crate::state::StateManifold;
@@ -29,6 +30,17 @@ impl Node {
     /// The node's model.
     pub fn model(&self) -> &Arc<dyn ActionModel> {
         &self.model
+    }
+    /// Runs `f` on the node's model as an `M`, in place (e.g. new references between solves; the
+    /// datas keep their shapes, so `f` must not change `nu` or the state). Errors, naming
+    /// `location`: [`OcpError::ModelType`] when the model is not an `M`, [`OcpError::SharedModel`]
+    /// when another `Arc` holds it.
+    pub fn update_model<M: ActionModel + 'static, R>(
+        &mut self,
+        location: Location,
+        f: impl FnOnce(&mut M) -> R,
+    ) -> Result<R> {
+        update_in_place(&mut self.model, location, |m| m.name().to_string(), f)
     }
 }
 
@@ -330,6 +342,19 @@ impl ShootingProblem {
         for n in self.nodes.iter_mut().chain(std::iter::once(&mut self.terminal)) {
             std::mem::swap(&mut n.data, &mut n.trial);
         }
+    }
+
+    /// Runs `f` on the model of running node `k` as an `M`, in place, no lock and no allocation
+    /// ([`Node::update_model`]); [`OcpError::NodeOutOfRange`] past the horizon.
+    pub fn update_model<M: ActionModel + 'static, R>(&mut self, k: usize, f: impl FnOnce(&mut M) -> R) -> Result<R> {
+        if k >= self.horizon() {
+            return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
+        }
+        self.nodes[k].update_model(Location::Node(k), f)
+    }
+    /// [`Self::update_model`] on the terminal node.
+    pub fn update_terminal<M: ActionModel + 'static, R>(&mut self, f: impl FnOnce(&mut M) -> R) -> Result<R> {
+        self.terminal.update_model(Location::Terminal, f)
     }
 
     /// Replaces the model of running node `k` (creates its datas).

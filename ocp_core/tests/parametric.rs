@@ -141,18 +141,73 @@ fn problem_mixes_plain_hold_and_update_nodes_of_different_nu() {
 }
 
 #[test]
-fn shared_cost_updates_in_place_and_stays_fd_correct() {
-    let cost = Arc::new(SharedCost::new(UpdateCost { w: 1.0 }));
-    let node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap().with_cost(cost.clone());
+fn update_cost_changes_the_cost_in_place_and_stays_fd_correct() {
+    let cost = Arc::new(UpdateCost { w: 1.0 });
+    let mut node = ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap().with_cost(cost);
     let (y, u) = ([0.1, 0.2, 0.3, 0.4], [0.5]);
     let mut d = node.create_data();
     node.calc(&mut d, &y, &u);
     let before = d.cost;
-    cost.update(|c| c.w = 4.0);
-    assert_eq!(cost.with(|c| c.w), 4.0);
+    node.update_cost(Location::Node(0), |c: &mut UpdateCost| c.w = 4.0).unwrap();
     node.calc(&mut d, &y, &u);
     assert!((d.cost - before - 0.5 * 3.0 * 0.25).abs() < 1e-15);
     check_action_model(&node, &y, &u, &CheckOptions::default()).unwrap().assert_passed();
+}
+
+#[test]
+fn update_cost_refuses_a_shared_cost_a_cost_of_another_type_and_a_missing_cost() {
+    let cost = Arc::new(UpdateCost { w: 1.0 });
+    let update = || ParameterUpdateNode::new(base(), 2, ParameterUpdate::Assign(vec![0])).unwrap();
+    let mut shared = update().with_cost(cost.clone());
+    let e = shared.update_cost(Location::Node(3), |c: &mut UpdateCost| c.w = 2.0).unwrap_err();
+    assert_eq!(e, OcpError::SharedModel { location: Location::Node(3) });
+    assert!(e.to_string().contains("running node 3"), "{e}");
+    drop(cost);
+    let mut mine = shared;
+    let e = mine.update_cost(Location::Node(1), |_: &mut ZeroCost| ()).unwrap_err();
+    assert!(matches!(e, OcpError::ModelType { location: Location::Node(1), .. }), "{e}");
+    mine.update_cost(Location::Node(1), |c: &mut UpdateCost| c.w = 2.0).unwrap();
+    let e = update().update_cost(Location::Terminal, |c: &mut UpdateCost| c.w = 2.0).unwrap_err();
+    assert!(matches!(e, OcpError::ModelType { location: Location::Terminal, .. }), "{e}");
+}
+
+#[test]
+fn the_problem_updates_a_node_in_place_and_names_the_node_when_it_cannot() {
+    let held = || -> Arc<dyn ActionModel> { Arc::new(HoldNode::new(Arc::new(ParamToy::new()))) };
+    let kept = held();
+    let running = vec![held(), kept.clone(), held()];
+    let mut pb = ShootingProblem::new(DVector::from_vec(vec![0.1, 0.2, 0.3, 0.4]), running, held()).unwrap();
+    // node 2 is the problem's own: updated in place, through the hold node to its parametric model
+    let toy =
+        pb.update_model(2, |h: &mut HoldNode| h.update_model(Location::Node(2), |m: &mut ParamToy| m.name().len()));
+    assert!(matches!(toy, Ok(Ok(_))), "{toy:?}");
+    pb.update_terminal(|_: &mut HoldNode| ()).unwrap();
+    // node 1 is shared with `kept`
+    let e = pb.update_model(1, |_: &mut HoldNode| ()).unwrap_err();
+    assert_eq!(e, OcpError::SharedModel { location: Location::Node(1) });
+    assert!(e.to_string().contains("running node 1"), "{e}");
+    // another type, named with the node and the model's name
+    let e = pb.update_model(0, |_: &mut ParameterUpdateNode| ()).unwrap_err();
+    assert!(matches!(&e, OcpError::ModelType { location: Location::Node(0), .. }), "{e}");
+    assert!(e.to_string().contains("running node 0") && e.to_string().contains("ParameterUpdateNode"), "{e}");
+    let e = pb.update_model(2, |h: &mut HoldNode| h.update_model(Location::Node(2), |_: &mut NoParamToy| ()));
+    assert!(matches!(e, Ok(Err(OcpError::ModelType { location: Location::Node(2), .. }))), "{e:?}");
+    assert_eq!(
+        pb.update_model(3, |_: &mut HoldNode| ()).unwrap_err(),
+        OcpError::NodeOutOfRange { index: 3, horizon: 3 }
+    );
+    drop(kept);
+    pb.update_model(1, |_: &mut HoldNode| ()).unwrap();
+}
+
+/// A cost of another type than [`UpdateCost`], for the type check.
+struct ZeroCost;
+
+impl ParametricCost for ZeroCost {
+    fn calc(&self, d: &mut ParametricData, _x: &[f64], _p: &[f64], _u: &[f64]) {
+        d.cost = 0.0;
+    }
+    fn calc_diff(&self, _d: &mut ParametricData, _x: &[f64], _p: &[f64], _u: &[f64]) {}
 }
 
 /// A parameter-free parametric model (np = 0) that sets the constant part of `∂f/∂x` once in

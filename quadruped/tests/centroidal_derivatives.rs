@@ -275,7 +275,7 @@ fn updating_a_force_node_in_place_equals_building_it_anew() {
     let layout = ParamLayout { feet: true, dt: false };
     let first = random_spec(&mut r, &params, false);
     let second = random_spec(&mut r, &params, false);
-    let updated = ForceModel::new(&params, &weights, layout, LeverArm::State, Integration::Explicit, first);
+    let mut updated = ForceModel::new(&params, &weights, layout, LeverArm::State, Integration::Explicit, first);
     updated.update(second.clone());
     let fresh = ForceModel::new(&params, &weights, layout, LeverArm::State, Integration::Explicit, second.clone());
     assert_eq!(updated.spec(), second);

@@ -2,6 +2,7 @@
 
 use super::{ParametricActionModel, ParametricData, ParametricShape};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds, DataShape};
+use crate::downcast::update_in_place;
 use crate::error::{Location, OcpError, Result};
 use crate::linalg::{copy_block, copy_block_transposed};
 use crate::state::{ProductState, StateManifold};
@@ -37,6 +38,15 @@ impl HoldNode {
     /// The wrapped parametric model.
     pub fn model(&self) -> &Arc<dyn ParametricActionModel> {
         &self.model
+    }
+    /// Runs `f` on the wrapped model as a `P`, in place; errors as [`crate::Node::update_model`],
+    /// naming `location` (the node's).
+    pub fn update_model<P: ParametricActionModel + 'static, R>(
+        &mut self,
+        location: Location,
+        f: impl FnOnce(&mut P) -> R,
+    ) -> Result<R> {
+        update_in_place(&mut self.model, location, |m| m.name().to_string(), f)
     }
 
     fn split<'a>(&self, y: &'a [f64]) -> (&'a [f64], &'a [f64]) {

@@ -11,22 +11,21 @@
 
 mod data;
 mod hold;
-mod shared;
 mod update;
 
 pub use data::{ParametricData, ParametricShape};
 pub use hold::HoldNode;
-pub use shared::SharedCost;
 pub use update::{ParameterUpdate, ParameterUpdateNode};
 
 use crate::action::ControlBounds;
+use crate::downcast::AsAnyMut;
 use crate::state::StateManifold;
 use std::sync::Arc;
 
 /// Dynamics `x⁺ = f(x, p, u)` and cost `ℓ(x, p, u)` with static parameters `p ∈ ℝ^np`.
 /// Same contract as [`crate::ActionModel`] (model/data split, `calc_diff` after `calc`), with
 /// the extra derivative blocks `Fp, Lp, Lxp, Lpp, Lpu` in [`ParametricData`].
-pub trait ParametricActionModel: Send + Sync {
+pub trait ParametricActionModel: AsAnyMut + Send + Sync {
     /// The manifold of `x` (without the parameters).
     fn state(&self) -> &Arc<dyn StateManifold>;
     /// Number of parameters.
@@ -64,7 +63,7 @@ pub trait ParametricActionModel: Send + Sync {
 }
 
 /// A cost `ℓ(x, p, u)` for parameter-update nodes (only the cost fields of the data are used).
-pub trait ParametricCost: Send + Sync {
+pub trait ParametricCost: AsAnyMut + Send + Sync {
     /// Evaluates `data.cost`.
     fn calc(&self, data: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]);
     /// Evaluates `Lx, Lp, Lu, Lxx, Lxp, Lxu, Lpp, Lpu, Luu`.

@@ -2,6 +2,7 @@
 
 use super::{ParametricCost, ParametricData, ParametricShape};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
+use crate::downcast::update_in_place;
 use crate::error::{Location, OcpError, Result};
 use crate::linalg::{copy_block, copy_block_transposed, DMatrix};
 use crate::state::{ProductState, StateManifold};
@@ -83,6 +84,22 @@ impl ParameterUpdateNode {
     pub fn with_cost(mut self, cost: Arc<dyn ParametricCost>) -> Self {
         self.cost = Some(cost);
         self
+    }
+    /// Runs `f` on the node's cost as a `C`, in place; errors as [`crate::Node::update_model`],
+    /// naming `location` (the node's); [`OcpError::ModelType`] too when the node has no cost.
+    pub fn update_cost<C: ParametricCost + 'static, R>(
+        &mut self,
+        location: Location,
+        f: impl FnOnce(&mut C) -> R,
+    ) -> Result<R> {
+        let Some(cost) = self.cost.as_mut() else {
+            return Err(OcpError::ModelType {
+                location,
+                expected: std::any::type_name::<C>(),
+                found: "no cost".into(),
+            });
+        };
+        update_in_place(cost, location, |_| "another cost".to_string(), f)
     }
     /// Adds bounds on the control (size checked).
     pub fn with_bounds(mut self, bounds: ControlBounds) -> Result<Self> {

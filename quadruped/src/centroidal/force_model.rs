@@ -10,7 +10,7 @@ use super::tracking::state_tracking;
 use nalgebra::Vector3;
 use ocp_core::{ParametricActionModel, ParametricData, StateManifold, VectorState};
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, PoisonError, RwLock};
+use std::sync::Arc;
 
 /// Weights of the force-node cost (the original code's convention: residual weights `w`, cost
 /// `½‖w ⊙ r‖²`, i.e. quadratic coefficient `½w²`).
@@ -101,11 +101,11 @@ pub struct ForceModel {
     cone: FrictionCone,
     shoulder: ShoulderPenalty,
     shoulders: [[f64; 2]; 4],
-    node: RwLock<NodeState>,
+    node: NodeState,
 }
 
 /// What changes from cycle to cycle: updated in place by [`ForceModel::update`] (an MPC shifts its
-/// horizon without rebuilding models).
+/// horizon without rebuilding models, through [`ocp_core::ShootingProblem::update_model`]).
 struct NodeState {
     spec: ForceNodeSpec,
     dynamics: CentroidalDynamics,
@@ -147,7 +147,7 @@ impl ForceModel {
     ) -> Self {
         Self {
             state: Arc::new(VectorState::new(12)),
-            node: RwLock::new(NodeState::new(params, weights, lever, scheme, spec)),
+            node: NodeState::new(params, weights, lever, scheme, spec),
             cone: FrictionCone {
                 mu: params.mu,
                 min_fz: params.min_fz,
@@ -164,21 +164,18 @@ impl ForceModel {
         }
     }
     /// Replaces the node's description in place (contacts, reference, contact points,
-    /// heuristic, Δt): no allocation, safe while solvers hold the model.
-    pub fn update(&self, spec: ForceNodeSpec) {
-        let fresh = NodeState::new(&self.params, &self.weights, self.lever, self.scheme, spec);
-        *self.node.write().unwrap_or_else(PoisonError::into_inner) = fresh;
-    }
-    fn read(&self) -> std::sync::RwLockReadGuard<'_, NodeState> {
-        self.node.read().unwrap_or_else(PoisonError::into_inner)
+    /// heuristic, Δt), no allocation; inside a problem, through
+    /// [`ocp_core::ShootingProblem::update_model`].
+    pub fn update(&mut self, spec: ForceNodeSpec) {
+        self.node = NodeState::new(&self.params, &self.weights, self.lever, self.scheme, spec);
     }
     /// The node's description.
     pub fn spec(&self) -> ForceNodeSpec {
-        self.read().spec.clone()
+        self.node.spec.clone()
     }
     /// The reference forces `u_ref`.
     pub fn u_ref(&self) -> [f64; 12] {
-        self.read().u_ref
+        self.node.u_ref
     }
     /// The friction cone of this node.
     pub fn cone(&self) -> &FrictionCone {
@@ -374,21 +371,21 @@ impl ParametricActionModel for ForceModel {
         ParametricData::for_model(self)
     }
     fn calc(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let st = self.read();
-        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
+        let st = &self.node;
+        let (feet, dt) = (self.feet(st, p), self.dt(st, p));
         st.dynamics.step(x, &feet, dt, u, d.xnext.as_mut_slice());
-        d.cost = self.cost(&st, &feet, dt, x, p, u, None);
+        d.cost = self.cost(st, &feet, dt, x, p, u, None);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let st = self.read();
-        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
-        self.derivatives(&st, &feet, dt, d, x, p, u);
+        let st = &self.node;
+        let (feet, dt) = (self.feet(st, p), self.dt(st, p));
+        self.derivatives(st, &feet, dt, d, x, p, u);
     }
-    /// One lock, one evaluation of the costs (with their derivatives).
+    /// One evaluation of the costs (with their derivatives).
     fn calc_and_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        let st = self.read();
-        let (feet, dt) = (self.feet(&st, p), self.dt(&st, p));
+        let st = &self.node;
+        let (feet, dt) = (self.feet(st, p), self.dt(st, p));
         st.dynamics.step(x, &feet, dt, u, d.xnext.as_mut_slice());
-        self.derivatives(&st, &feet, dt, d, x, p, u);
+        self.derivatives(st, &feet, dt, d, x, p, u);
     }
 }

@@ -34,4 +34,4 @@ pub use params::{CentroidalParams, ParamsError, FEET};
 pub use shoulder::{ShoulderEval, ShoulderForm, ShoulderPenalty};
 pub use speed::{quintic_velocity_coefficients, FootSpeedPenalty, SpeedEval, SPEED_ALPHAS};
 pub use state_layout::{ParamLayout, StateLayout};
-pub use step_node::{step_node, step_node_shared, time_node, time_node_shared, StepCost, TimeCost};
+pub use step_node::{step_node, time_node, StepCost, TimeCost};

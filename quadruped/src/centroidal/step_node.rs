@@ -5,7 +5,7 @@ use super::speed::FootSpeedPenalty;
 use super::state_layout::ParamLayout;
 use super::tracking::state_tracking;
 use ocp_core::{ControlBounds, DMatrix, DVector, ParameterUpdate, ParameterUpdateNode, ParametricCost, ParametricData};
-use ocp_core::{OcpError, SharedCost, StateManifold, VectorState};
+use ocp_core::{OcpError, StateManifold, VectorState};
 use std::sync::Arc;
 
 /// Cost of a step node, control `δ` = displacements `(δ_x, δ_y)` of the landing feet:
@@ -128,15 +128,10 @@ fn base() -> Arc<dyn StateManifold> {
 }
 
 /// A step node moving the landing feet: `c_i⁺ = c_i + δ_i` for each landing foot `i` (any subset
-/// of the four feet, in any gait), `x⁺ = x`, Δt unchanged.
+/// of the four feet, in any gait), `x⁺ = x`, Δt unchanged. Its references change in place through
+/// [`ParameterUpdateNode::update_cost`] (the landing feet are fixed at construction).
 pub fn step_node(cost: StepCost) -> Result<ParameterUpdateNode, OcpError> {
-    step_node_shared(Arc::new(SharedCost::new(cost)))
-}
-
-/// [`step_node`] with a cost the caller keeps a handle on, to update its references in place
-/// ([`SharedCost::update`]; the landing feet are fixed at construction).
-pub fn step_node_shared(shared: Arc<SharedCost<StepCost>>) -> Result<ParameterUpdateNode, OcpError> {
-    let (layout, landing, n_speed) = shared.with(|c| (c.layout, c.landing.clone(), c.speed.len()));
+    let (layout, landing, n_speed) = (cost.layout, &cost.landing, cost.speed.len());
     if !layout.feet {
         return Err(OcpError::InvalidArgument("a step node needs the footholds among the parameters".into()));
     }
@@ -151,23 +146,14 @@ pub fn step_node_shared(shared: Arc<SharedCost<StepCost>>) -> Result<ParameterUp
         s[(2 * i, 2 * l)] = 1.0;
         s[(2 * i + 1, 2 * l + 1)] = 1.0;
     }
-    Ok(ParameterUpdateNode::new(base(), layout.np(), ParameterUpdate::Additive(s))?.with_cost(shared))
+    Ok(ParameterUpdateNode::new(base(), layout.np(), ParameterUpdate::Additive(s))?.with_cost(Arc::new(cost)))
 }
 
-/// A time node assigning the integration time of the following phase, `Δt⁺ = u ∈ [dt_min, dt_max]`.
+/// A time node assigning the integration time of the following phase, `Δt⁺ = u ∈ [dt_min, dt_max]`;
+/// its reference changes in place through [`ParameterUpdateNode::update_cost`].
 pub fn time_node(
     layout: ParamLayout,
     cost: TimeCost,
-    dt_min: f64,
-    dt_max: f64,
-) -> Result<ParameterUpdateNode, OcpError> {
-    time_node_shared(layout, Arc::new(SharedCost::new(cost)), dt_min, dt_max)
-}
-
-/// [`time_node`] with a cost the caller keeps a handle on ([`SharedCost::update`]).
-pub fn time_node_shared(
-    layout: ParamLayout,
-    cost: Arc<SharedCost<TimeCost>>,
     dt_min: f64,
     dt_max: f64,
 ) -> Result<ParameterUpdateNode, OcpError> {
@@ -179,6 +165,6 @@ pub fn time_node_shared(
     }
     let bounds = ControlBounds::new(DVector::from_element(1, dt_min), DVector::from_element(1, dt_max))?;
     ParameterUpdateNode::new(base(), layout.np(), ParameterUpdate::Assign(vec![dti]))?
-        .with_cost(cost)
+        .with_cost(Arc::new(cost))
         .with_bounds(bounds)
 }

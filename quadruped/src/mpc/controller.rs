@@ -5,11 +5,11 @@
 use super::layout::{horizon_layout_into, NodeKind};
 use super::settings::{MpcSettings, OcpKind};
 use crate::centroidal::{
-    step_node_shared, time_node_shared, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm,
-    ParamLayout, StateLayout, StepCost, TimeCost,
+    step_node, time_node, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm, ParamLayout, StateLayout,
+    StepCost, TimeCost,
 };
 use crate::planning::Gait;
-use ocp_core::{DVector, HoldNode, Node, OcpError, SharedCost, ShootingProblem};
+use ocp_core::{DVector, HoldNode, Location, Node, OcpError, ParameterUpdateNode, ShootingProblem};
 use ocp_solvers::{DdpSolver, SolveStatus, Solver, SolverKind};
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -66,20 +66,12 @@ pub struct MpcOutput {
 /// The prepared cycle: the solver and its warm start `(xs, us)`.
 pub type PreparedCycle<'a> = (&'a mut DdpSolver, &'a [DVector<f64>], &'a [DVector<f64>]);
 
-/// A node's typed handle, to update its description in place.
-enum Handle {
-    Force(Arc<ForceModel>),
-    Step(Arc<SharedCost<StepCost>>),
-    Time(Arc<SharedCost<TimeCost>>),
-}
-
-/// The persistent horizon: the solver (owning the problem), the node kinds and handles parallel
-/// to the problem's nodes, recycled nodes, and the warm-start buffers.
+/// The persistent horizon: the solver (owning the problem), the node kinds parallel to the
+/// problem's nodes, recycled nodes, and the warm-start buffers.
 struct Horizon {
     solver: DdpSolver,
-    entries: VecDeque<(NodeKind, Handle)>,
-    terminal: Arc<ForceModel>,
-    spares: Vec<(NodeKind, Node, Handle)>,
+    entries: VecDeque<NodeKind>,
+    spares: Vec<(NodeKind, Node)>,
     x0: DVector<f64>,
     xs: Vec<DVector<f64>>,
     us: Vec<DVector<f64>>,
@@ -95,7 +87,7 @@ struct Horizon {
 /// The first cycle builds the problem and the solver. Every later cycle, with the gait rolled by
 /// one node, drops the nodes that left the horizon (recycled into a pool), appends the new tail
 /// nodes (from the pool when one of the same shape exists), updates every node's contacts,
-/// references and footholds in place ([`ForceModel::update`], [`SharedCost::update`]), sets
+/// references and footholds in place ([`ShootingProblem::update_model`]: no lock, no allocation), sets
 /// `x0`, and warm-starts from the previous solution shifted by one node. If the new horizon is not
 /// the previous one shifted by one node or unchanged (the caller skipped or reset), it is
 /// rebuilt. Runs `settings.iterations` iterations of FDDP (box-FDDP for the Δt OCP).
@@ -175,19 +167,19 @@ impl Mpc {
     }
 
     /// A new node (allocates; only when the pool has none of this shape).
-    fn new_node(&self, input: &MpcInput, kind: &NodeKind) -> Result<(Node, Handle), OcpError> {
+    fn new_node(&self, input: &MpcInput, kind: &NodeKind) -> Result<Node, OcpError> {
         let s = &self.settings;
         let pl = layout_of(s.kind);
         Ok(match kind {
             NodeKind::Force(k) => {
                 let fm = Arc::new(self.force_model(input, *k, false));
-                (Node::new(Arc::new(HoldNode::new(fm.clone()))), Handle::Force(fm))
+                Node::new(Arc::new(HoldNode::new(fm)))
             }
             NodeKind::Step(k, mask) => {
                 let landing: Vec<usize> = (0..4).filter(|&i| mask[i]).collect();
                 let speed =
                     if pl.dt { landing.iter().map(|&i| self.speed_penalty(input, i, *k)).collect() } else { vec![] };
-                let cost = Arc::new(SharedCost::new(StepCost {
+                let cost = StepCost {
                     state_weights: s.weights.state,
                     x_ref: input.references[*k],
                     heuristic_weights: s.step_heuristic_weights,
@@ -196,41 +188,54 @@ impl Mpc {
                     landing,
                     speed,
                     layout: pl,
-                }));
-                (Node::new(Arc::new(step_node_shared(cost.clone())?)), Handle::Step(cost))
+                };
+                Node::new(Arc::new(step_node(cost)?))
             }
             NodeKind::Time(k) => {
-                let cost = Arc::new(SharedCost::new(TimeCost {
+                let cost = TimeCost {
                     state_weights: s.weights.state,
                     x_ref: input.references[*k],
                     dt_weight: s.dt_weight,
                     dt_ref: s.dt,
-                }));
-                let node = time_node_shared(pl, cost.clone(), s.dt * s.dt_bounds.0, s.dt * s.dt_bounds.1)?;
-                (Node::new(Arc::new(node)), Handle::Time(cost))
+                };
+                Node::new(Arc::new(time_node(pl, cost, s.dt * s.dt_bounds.0, s.dt * s.dt_bounds.1)?))
             }
         })
     }
 
-    /// Rewrites a node's description for this cycle (no allocation).
-    fn update_node(&self, input: &MpcInput, kind: &NodeKind, handle: &Handle) {
-        match (kind, handle) {
-            (NodeKind::Force(k), Handle::Force(fm)) => fm.update(self.force_spec(input, *k, false)),
-            (NodeKind::Step(k, mask), Handle::Step(c)) => c.update(|c| {
-                c.x_ref = input.references[*k];
-                c.heuristic = input.targets[*k];
-                let mut l = 0;
-                for i in 0..4 {
-                    if mask[i] {
-                        if let Some(p) = c.speed.get_mut(l) {
-                            *p = self.speed_penalty(input, i, *k);
+    /// Rewrites the description of running node `j` of `problem`, of kind `kind`, for this cycle
+    /// (in place, no allocation).
+    fn update_node(
+        &self,
+        problem: &mut ShootingProblem,
+        j: usize,
+        input: &MpcInput,
+        kind: &NodeKind,
+    ) -> Result<(), OcpError> {
+        let at = Location::Node(j);
+        match kind {
+            NodeKind::Force(k) => {
+                let spec = self.force_spec(input, *k, false);
+                problem.update_model(j, |h: &mut HoldNode| h.update_model(at, |fm: &mut ForceModel| fm.update(spec)))?
+            }
+            NodeKind::Step(k, mask) => problem.update_model(j, |n: &mut ParameterUpdateNode| {
+                n.update_cost(at, |c: &mut StepCost| {
+                    c.x_ref = input.references[*k];
+                    c.heuristic = input.targets[*k];
+                    let mut l = 0;
+                    for i in 0..4 {
+                        if mask[i] {
+                            if let Some(p) = c.speed.get_mut(l) {
+                                *p = self.speed_penalty(input, i, *k);
+                            }
+                            l += 1;
                         }
-                        l += 1;
                     }
-                }
-            }),
-            (NodeKind::Time(k), Handle::Time(c)) => c.update(|c| c.x_ref = input.references[*k]),
-            _ => unreachable!("a node's handle always matches its kind"),
+                })
+            })?,
+            NodeKind::Time(k) => problem.update_model(j, |n: &mut ParameterUpdateNode| {
+                n.update_cost(at, |c: &mut TimeCost| c.x_ref = input.references[*k])
+            })?,
         }
     }
 
@@ -280,19 +285,19 @@ impl Mpc {
         let mut entries = VecDeque::with_capacity(self.layout.len() + 8);
         let mut nodes = Vec::with_capacity(self.layout.len());
         for kind in &self.layout {
-            let (node, handle) = self.new_node(input, kind)?;
+            let node = self.new_node(input, kind)?;
             nodes.push(node.model().clone());
-            entries.push_back((kind.clone(), handle));
+            entries.push_back(kind.clone());
         }
         let terminal = Arc::new(self.force_model(input, s.nodes, true));
+        // the problem is the only owner of every model (each is updated in place through it)
         let mut x0 = DVector::zeros(nx);
         self.write_x0(input, &mut x0);
-        let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal.clone())))?;
+        let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal)))?;
         let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
         let mut horizon = Horizon {
             solver: DdpSolver::new(kind, pb),
             entries,
-            terminal,
             spares: Vec::new(),
             x0,
             xs: Vec::new(),
@@ -324,7 +329,7 @@ impl Mpc {
     /// no previous node can be kept.
     fn align(&self, h: &mut Horizon) -> bool {
         let old = h.entries.len();
-        let unchanged = old == self.layout.len() && h.entries.iter().zip(&self.layout).all(|((k, _), l)| k == l);
+        let unchanged = old == self.layout.len() && h.entries.iter().zip(&self.layout).all(|(k, l)| k == l);
         h.source.clear();
         h.kept.clear();
         h.kept.resize(old, false);
@@ -333,10 +338,10 @@ impl Mpc {
             h.kept.iter_mut().for_each(|k| *k = true);
             return true;
         }
-        let continues = |i: usize, l: &NodeKind| h.entries[i].0.shifted().as_ref() == Some(l);
+        let continues = |i: usize, l: &NodeKind| h.entries[i].shifted().as_ref() == Some(l);
         let mut i = 0;
         for l in &self.layout {
-            while i < old && h.entries[i].0.shifted().is_none() {
+            while i < old && h.entries[i].shifted().is_none() {
                 i += 1;
             }
             if i < old && continues(i, l) {
@@ -406,8 +411,8 @@ impl Mpc {
         for i in (0..old).rev() {
             if !h.kept[i] {
                 let node = h.solver.problem_mut().remove_node(i)?;
-                let (kind, handle) = h.entries.remove(i).expect("i < len");
-                h.spares.push((kind, node, handle));
+                let kind = h.entries.remove(i).expect("i < len");
+                h.spares.push((kind, node));
             }
         }
         // insert the new ones (in order, so positions match the layout)
@@ -416,24 +421,25 @@ impl Mpc {
                 continue;
             }
             let kind = self.layout[j].clone();
-            let (node, handle) = match h.spares.iter().position(|(k, _, _)| k.same_shape(&kind)) {
-                Some(i) => {
-                    let (_, node, handle) = h.spares.swap_remove(i);
-                    (node, handle)
-                }
+            let node = match h.spares.iter().position(|(k, _)| k.same_shape(&kind)) {
+                Some(i) => h.spares.swap_remove(i).1,
                 None => self.new_node(input, &kind)?,
             };
             h.solver.problem_mut().insert_node(j, node)?;
-            h.entries.insert(j, (kind, handle));
+            h.entries.insert(j, kind);
         }
         for (e, l) in h.entries.iter_mut().zip(&self.layout) {
-            e.0 = l.clone();
+            *e = l.clone();
         }
         // this cycle's references, contacts and footholds
-        for (kind, handle) in &h.entries {
-            self.update_node(input, kind, handle);
+        let problem = h.solver.problem_mut();
+        for (j, kind) in h.entries.iter().enumerate() {
+            self.update_node(problem, j, input, kind)?;
         }
-        h.terminal.update(self.force_spec(input, self.settings.nodes, true));
+        let spec = self.force_spec(input, self.settings.nodes, true);
+        problem.update_terminal(|t: &mut HoldNode| {
+            t.update_model(Location::Terminal, |fm: &mut ForceModel| fm.update(spec))
+        })??;
         let mut x0 = std::mem::replace(&mut h.x0, DVector::zeros(0));
         self.write_x0(input, &mut x0);
         h.solver.problem_mut().set_x0(x0.as_slice())?;
