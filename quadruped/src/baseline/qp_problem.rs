@@ -94,6 +94,10 @@ impl SparseQp {
 
     /// Assembles the problem of `nodes` (node `k = 0 … n−1` and the reference `x*_n` of the terminal
     /// node) from the initial state `x0`.
+    ///
+    /// One function of about 130 lines on purpose: it writes the rows of the dynamics, the cone and
+    /// the cost in the order of the paper's QP, and each block's offsets are read against the
+    /// others'.
     pub fn build(
         params: &CentroidalParams,
         weights: &ForceWeights,

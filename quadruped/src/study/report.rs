@@ -97,6 +97,15 @@ pub fn render_report(r: &StudyResults) -> String {
         r.threads
     );
 
+    table_one(&mut s, r);
+    qp_comparison(&mut s, r);
+    regions(&mut s, r);
+    pushes(&mut s, r);
+    s
+}
+
+/// Table I: one DDP iteration of each OCP, beside the paper's and Crocoddyl's.
+fn table_one(s: &mut String, r: &StudyResults) {
     let _ = writeln!(s, "## Table I: one DDP iteration\n");
     let _ =
         writeln!(s, "16 force nodes of 0.02 s, trot, vx* = 0.3 m/s, warm-started as in an MPC cycle, one thread.\n");
@@ -128,7 +137,10 @@ pub fn render_report(r: &StudyResults) -> String {
          models in Crocoddyl, measured once on the project's first machine (AMD EPYC Zen 1, 2 vCPUs), \
          not by this command: compare across machines with care.\n"
     );
+}
 
+/// §IX-A: the force RMSE of the linear DDP OCP against the convex-MPC QP.
+fn qp_comparison(s: &mut String, r: &StudyResults) {
     let _ = writeln!(s, "## §IX-A: DDP (cone penalty) vs the convex-MPC QP (hard cone)\n");
     let _ = writeln!(
         s,
@@ -136,7 +148,10 @@ pub fn render_report(r: &StudyResults) -> String {
          Paper: 0.3 N (with OSQP; here clarabel, solved to its default tolerances).\n",
         r.qp.vx, r.qp.nodes, r.qp.rmse_n, r.qp.max_abs_n, r.qp.ddp_iters
     );
+}
 
+/// Figs. 3–4: the viable regions of every OCP, beside the original's counts.
+fn regions(s: &mut String, r: &StudyResults) {
     let _ = writeln!(s, "## Figs. 3–4: viable operating regions\n");
     let g = r.region.grid;
     let _ = writeln!(
@@ -191,7 +206,10 @@ pub fn render_report(r: &StudyResults) -> String {
     );
     let _ = writeln!(s, "![vx-vy plane](region_vx-vy.png)\n\n![vx-wz plane](region_vx-wz.png)\n");
     let _ = writeln!(s, "Per-cell results: `region_vx-vy.csv`, `region_vx-wz.csv`.\n");
+}
 
+/// Figs. 5–6: the lateral push and the largest push survived.
+fn pushes(s: &mut String, r: &StudyResults) {
     let p = &r.perturb;
     let _ = writeln!(s, "## Figs. 5–6: lateral push while trotting in place\n");
     let _ = writeln!(
@@ -234,5 +252,4 @@ pub fn render_report(r: &StudyResults) -> String {
         s,
         "![base angles](perturb_angles.png)\n\n![base velocity](perturb_velocity.png)\n\n![stance](perturb_stance.png)\n"
     );
-    s
 }

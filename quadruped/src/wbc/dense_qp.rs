@@ -86,6 +86,10 @@ impl DenseQp {
     ///
     /// Errors: sizes beyond the capacity or inconsistent, non-finite data, `H` not positive definite,
     /// infeasible constraints, iteration limit.
+    ///
+    /// One function of about 125 lines on purpose: the Goldfarb–Idnani iteration (step direction,
+    /// partial and full steps, drops and adds of the active set) shares its working arrays between
+    /// the steps, and reads as the published algorithm.
     pub fn solve(
         &mut self,
         n: usize,
