@@ -8,6 +8,7 @@
 //! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
 //! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
 //! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`AsAnyMut`] |
+//! | a horizon moved in place from one solve to the next (MPC) | [`RecedingHorizon`], [`HorizonNode`] |
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
@@ -29,6 +30,7 @@ pub mod error;
 pub mod linalg;
 pub mod parametric;
 pub mod problem;
+pub mod receding_horizon;
 pub mod simd;
 pub mod state;
 
@@ -42,4 +44,5 @@ pub use parametric::{
     ParametricShape,
 };
 pub use problem::{Node, ShootingProblem};
+pub use receding_horizon::{HorizonNode, RecedingHorizon};
 pub use state::{ProductState, StateManifold, VectorState};

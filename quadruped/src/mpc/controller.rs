@@ -9,9 +9,8 @@ use crate::centroidal::{
     StepCost, TimeCost,
 };
 use crate::planning::Gait;
-use ocp_core::{DVector, HoldNode, Location, Node, OcpError, ParameterUpdateNode, ShootingProblem};
+use ocp_core::{DVector, HoldNode, Location, Node, OcpError, ParameterUpdateNode, RecedingHorizon, ShootingProblem};
 use ocp_solvers::{DdpSolver, SolveStatus, Solver, SolverKind};
-use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -66,20 +65,12 @@ pub struct MpcOutput {
 /// The prepared cycle: the solver and its warm start `(xs, us)`.
 pub type PreparedCycle<'a> = (&'a mut DdpSolver, &'a [DVector<f64>], &'a [DVector<f64>]);
 
-/// The persistent horizon: the solver (owning the problem), the node kinds parallel to the
-/// problem's nodes, recycled nodes, and the warm-start buffers.
+/// The persistent horizon: the solver (owning the problem), the node kinds, pool and warm start
+/// of the receding horizon, and `x0`.
 struct Horizon {
     solver: DdpSolver,
-    entries: VecDeque<NodeKind>,
-    spares: Vec<(NodeKind, Node)>,
+    nodes: RecedingHorizon<NodeKind>,
     x0: DVector<f64>,
-    xs: Vec<DVector<f64>>,
-    us: Vec<DVector<f64>>,
-    spare_us: Vec<DVector<f64>>,
-    /// For each new node, the previous node it continues (alignment buffer).
-    source: Vec<Option<usize>>,
-    /// For each previous node, whether it is kept (alignment buffer).
-    kept: Vec<bool>,
 }
 
 /// Model predictive controller over one of the four OCPs.
@@ -282,12 +273,9 @@ impl Mpc {
         let s = &self.settings;
         let sl = state_layout(s.kind);
         let nx = sl.nx();
-        let mut entries = VecDeque::with_capacity(self.layout.len() + 8);
         let mut nodes = Vec::with_capacity(self.layout.len());
         for kind in &self.layout {
-            let node = self.new_node(input, kind)?;
-            nodes.push(node.model().clone());
-            entries.push_back(kind.clone());
+            nodes.push(self.new_node(input, kind)?.model().clone());
         }
         let terminal = Arc::new(self.force_model(input, s.nodes, true));
         // the problem is the only owner of every model (each is updated in place through it)
@@ -295,145 +283,50 @@ impl Mpc {
         self.write_x0(input, &mut x0);
         let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal)))?;
         let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
-        let mut horizon = Horizon {
-            solver: DdpSolver::new(kind, pb),
-            entries,
-            spares: Vec::new(),
-            x0,
-            xs: Vec::new(),
-            us: Vec::new(),
-            spare_us: Vec::new(),
-            source: Vec::new(),
-            kept: Vec::new(),
-        };
-        let (xs, us) = (&mut horizon.xs, &mut horizon.us);
+        let (mut xs, mut us) = (Vec::new(), Vec::new());
         for kind in &self.layout {
-            let mut x = horizon.x0.clone();
+            let mut x = x0.clone();
             x.as_mut_slice()[sl.base()].copy_from_slice(&input.references[kind.force_node()]);
             xs.push(x);
             let mut u = DVector::zeros(kind.nu());
             self.default_control(input, kind, &mut u);
             us.push(u);
         }
-        let mut xt = horizon.x0.clone();
+        let mut xt = x0.clone();
         xt.as_mut_slice()[sl.base()].copy_from_slice(&input.references[s.nodes]);
         xs.push(xt);
-        xs[0].copy_from(&horizon.x0);
-        self.horizon = Some(horizon);
+        xs[0].copy_from(&x0);
+        let nodes = RecedingHorizon::new(self.layout.iter().cloned(), xs, us);
+        self.horizon = Some(Horizon { solver: DdpSolver::new(kind, pb), nodes, x0 });
         Ok(())
     }
 
-    /// Aligns the previous horizon with `self.layout`: each new node continues the previous node
-    /// it was one step earlier (or the same node when the horizon did not move); previous nodes
-    /// that left, or have no counterpart, are removed; new nodes are inserted. Returns false when
-    /// no previous node can be kept.
-    fn align(&self, h: &mut Horizon) -> bool {
-        let old = h.entries.len();
-        let unchanged = old == self.layout.len() && h.entries.iter().zip(&self.layout).all(|(k, l)| k == l);
-        h.source.clear();
-        h.kept.clear();
-        h.kept.resize(old, false);
-        if unchanged {
-            h.source.extend((0..old).map(Some));
-            h.kept.iter_mut().for_each(|k| *k = true);
-            return true;
-        }
-        let continues = |i: usize, l: &NodeKind| h.entries[i].shifted().as_ref() == Some(l);
-        let mut i = 0;
-        for l in &self.layout {
-            while i < old && h.entries[i].shifted().is_none() {
-                i += 1;
-            }
-            if i < old && continues(i, l) {
-                h.source.push(Some(i));
-                h.kept[i] = true;
-                i += 1;
-            } else if i + 1 < old && continues(i + 1, l) {
-                h.source.push(Some(i + 1));
-                h.kept[i + 1] = true;
-                i += 2;
-            } else {
-                h.source.push(None);
-            }
-        }
-        h.kept.iter().any(|k| *k)
-    }
-
-    /// Shifts the persistent horizon to `self.layout` in place; false if it must be rebuilt.
+    /// Shifts the persistent horizon to `self.layout` in place ([`RecedingHorizon`]); false if
+    /// it must be rebuilt.
     fn shift(&mut self, input: &MpcInput) -> Result<bool, OcpError> {
         let Some(mut h) = self.horizon.take() else { return Ok(false) };
-        if !self.align(&mut h) {
+        if !h.nodes.align(&self.layout) {
             return Ok(false);
         }
-        let old = h.entries.len();
         // warm start from the previous solution, node by node (before the problem changes)
-        {
-            let (pxs, pus) = (h.solver.xs(), h.solver.us());
-            let have = pxs.len() == old + 1 && pus.len() == old;
-            for j in 0..self.layout.len() {
-                let nu = self.layout[j].nu();
-                if j >= h.us.len() {
-                    h.us.push(DVector::zeros(nu));
+        let sl = state_layout(self.settings.kind);
+        h.nodes.shift_warm_start(
+            &self.layout,
+            (h.solver.xs(), h.solver.us()),
+            h.x0.len(),
+            |kind, u| self.default_control(input, kind, u),
+            |kind, x, last| {
+                let k = kind.map(|l| l.force_node()).unwrap_or(self.settings.nodes);
+                if let Some(last) = last {
+                    x.as_mut_slice()[sl.params()].copy_from_slice(&last.as_slice()[sl.params()]);
                 }
-                if h.us[j].len() != nu {
-                    let fresh = match h.spare_us.iter().position(|v| v.len() == nu) {
-                        Some(i) => h.spare_us.swap_remove(i),
-                        None => DVector::zeros(nu),
-                    };
-                    let old_u = std::mem::replace(&mut h.us[j], fresh);
-                    h.spare_us.push(old_u);
-                }
-                match h.source[j] {
-                    Some(i) if have => h.us[j].copy_from(&pus[i]),
-                    _ => self.default_control(input, &self.layout[j], &mut h.us[j]),
-                }
-            }
-            let nx = h.x0.len();
-            let sl = state_layout(self.settings.kind);
-            while h.xs.len() < self.layout.len() + 1 {
-                h.xs.push(DVector::zeros(nx));
-            }
-            for j in 0..=self.layout.len() {
-                let src = if j == self.layout.len() { Some(old) } else { h.source[j] };
-                match src {
-                    Some(i) if have => h.xs[j].copy_from(&pxs[i]),
-                    _ => {
-                        let k = self.layout.get(j).map(|l| l.force_node()).unwrap_or(self.settings.nodes);
-                        if have {
-                            h.xs[j].as_mut_slice()[sl.params()].copy_from_slice(&pxs[old].as_slice()[sl.params()]);
-                        }
-                        h.xs[j].as_mut_slice()[sl.base()].copy_from_slice(&input.references[k]);
-                    }
-                }
-            }
-        }
-        // remove the previous nodes that are not kept (from the back, so indices stay valid)
-        for i in (0..old).rev() {
-            if !h.kept[i] {
-                let node = h.solver.problem_mut().remove_node(i)?;
-                let kind = h.entries.remove(i).expect("i < len");
-                h.spares.push((kind, node));
-            }
-        }
-        // insert the new ones (in order, so positions match the layout)
-        for j in 0..self.layout.len() {
-            if h.source[j].is_some() {
-                continue;
-            }
-            let kind = self.layout[j].clone();
-            let node = match h.spares.iter().position(|(k, _)| k.same_shape(&kind)) {
-                Some(i) => h.spares.swap_remove(i).1,
-                None => self.new_node(input, &kind)?,
-            };
-            h.solver.problem_mut().insert_node(j, node)?;
-            h.entries.insert(j, kind);
-        }
-        for (e, l) in h.entries.iter_mut().zip(&self.layout) {
-            *e = l.clone();
-        }
+                x.as_mut_slice()[sl.base()].copy_from_slice(&input.references[k]);
+            },
+        );
+        h.nodes.reshape(h.solver.problem_mut(), &self.layout, |kind| self.new_node(input, kind))?;
         // this cycle's references, contacts and footholds
         let problem = h.solver.problem_mut();
-        for (j, kind) in h.entries.iter().enumerate() {
+        for (j, kind) in h.nodes.kinds().iter().enumerate() {
             self.update_node(problem, j, input, kind)?;
         }
         let spec = self.force_spec(input, self.settings.nodes, true);
@@ -443,7 +336,7 @@ impl Mpc {
         let mut x0 = std::mem::replace(&mut h.x0, DVector::zeros(0));
         self.write_x0(input, &mut x0);
         h.solver.problem_mut().set_x0(x0.as_slice())?;
-        h.xs[0].copy_from(&x0);
+        h.nodes.set_first_state(&x0);
         h.x0 = x0;
         self.horizon = Some(h);
         Ok(true)
@@ -474,7 +367,10 @@ impl Mpc {
     /// The prepared solver and its warm start (after [`Self::prepare`]), for benchmarks.
     pub fn prepared(&mut self) -> Option<PreparedCycle<'_>> {
         let len = self.layout.len();
-        self.horizon.as_mut().map(|h| (&mut h.solver, &h.xs[..len + 1], &h.us[..len]))
+        self.horizon.as_mut().map(|h| {
+            let (xs, us) = h.nodes.warm_start(len);
+            (&mut h.solver, xs, us)
+        })
     }
 
     /// One MPC cycle.

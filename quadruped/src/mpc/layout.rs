@@ -2,6 +2,7 @@
 
 use super::settings::OcpKind;
 use crate::planning::Gait;
+use ocp_core::HorizonNode;
 
 /// One node of the horizon.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -80,5 +81,18 @@ impl NodeKind {
             NodeKind::Step(_, l) => 2 * l.iter().filter(|b| **b).count(),
             NodeKind::Time(_) => 1,
         }
+    }
+}
+
+/// The MPC's nodes as nodes of an [`ocp_core::RecedingHorizon`].
+impl HorizonNode for NodeKind {
+    fn shifted(&self) -> Option<Self> {
+        NodeKind::shifted(self)
+    }
+    fn same_shape(&self, other: &Self) -> bool {
+        NodeKind::same_shape(self, other)
+    }
+    fn nu(&self) -> usize {
+        NodeKind::nu(self)
     }
 }
