@@ -152,7 +152,7 @@ impl LocomotionController {
             ))
             .into());
         }
-        if self.tick % self.ticks_per_node == 0 {
+        if self.tick.is_multiple_of(self.ticks_per_node) {
             self.mpc_cycle(m)?;
         }
         self.swings.advance(self.contacts, self.period, self.clock.rate());
