@@ -7,7 +7,7 @@
 //! |---|---|
 //! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
 //! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
-//! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`AsAnyMut`] |
+//! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`downcast::AsAnyMut`] |
 //! | a horizon moved in place from one solve to the next (MPC) | [`RecedingHorizon`], [`HorizonNode`] |
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
@@ -36,7 +36,6 @@ pub mod state;
 
 pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds, DataBlock, DataShape};
 pub use check::{check_action_model, check_state, check_terminal_model, BlockReport, CheckOptions, CheckReport};
-pub use downcast::AsAnyMut;
 pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{
