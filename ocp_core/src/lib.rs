@@ -7,7 +7,8 @@
 //! |---|---|
 //! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
 //! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
-//! | the shooting problem | [`ShootingProblem`], [`Node`] |
+//! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`downcast::AsAnyMut`] |
+//! | a horizon moved in place from one solve to the next (MPC) | [`RecedingHorizon`], [`HorizonNode`] |
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
 //! | the derivative checker | [`check_action_model`], [`check_terminal_model`], [`check_state`] |
 //! | errors | [`OcpError`], [`Location`] |
@@ -24,10 +25,12 @@ pub mod alloc_count;
 pub mod check;
 #[doc(hidden)]
 pub mod doc_support;
+pub mod downcast;
 pub mod error;
 pub mod linalg;
 pub mod parametric;
 pub mod problem;
+pub mod receding_horizon;
 pub mod simd;
 pub mod state;
 
@@ -37,7 +40,8 @@ pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{
     HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricCost, ParametricData,
-    ParametricShape, SharedCost,
+    ParametricShape,
 };
 pub use problem::{Node, ShootingProblem};
+pub use receding_horizon::{HorizonNode, RecedingHorizon};
 pub use state::{ProductState, StateManifold, VectorState};

@@ -5,13 +5,12 @@
 use super::layout::{horizon_layout_into, NodeKind};
 use super::settings::{MpcSettings, OcpKind};
 use crate::centroidal::{
-    step_node_shared, time_node_shared, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm,
-    ParamLayout, StepCost, TimeCost,
+    step_node, time_node, FootSpeedPenalty, ForceModel, ForceNodeSpec, Integration, LeverArm, ParamLayout, StateLayout,
+    StepCost, TimeCost,
 };
 use crate::planning::Gait;
-use ocp_core::{DVector, HoldNode, Node, OcpError, SharedCost, ShootingProblem};
+use ocp_core::{DVector, HoldNode, Location, Node, OcpError, ParameterUpdateNode, RecedingHorizon, ShootingProblem};
 use ocp_solvers::{DdpSolver, SolveStatus, Solver, SolverKind};
-use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -66,28 +65,12 @@ pub struct MpcOutput {
 /// The prepared cycle: the solver and its warm start `(xs, us)`.
 pub type PreparedCycle<'a> = (&'a mut DdpSolver, &'a [DVector<f64>], &'a [DVector<f64>]);
 
-/// A node's typed handle, to update its description in place.
-enum Handle {
-    Force(Arc<ForceModel>),
-    Step(Arc<SharedCost<StepCost>>),
-    Time(Arc<SharedCost<TimeCost>>),
-}
-
-/// The persistent horizon: the solver (owning the problem), the node kinds and handles parallel
-/// to the problem's nodes, recycled nodes, and the warm-start buffers.
+/// The persistent horizon: the solver (owning the problem), the node kinds, pool and warm start
+/// of the receding horizon, and `x0`.
 struct Horizon {
     solver: DdpSolver,
-    entries: VecDeque<(NodeKind, Handle)>,
-    terminal: Arc<ForceModel>,
-    spares: Vec<(NodeKind, Node, Handle)>,
+    nodes: RecedingHorizon<NodeKind>,
     x0: DVector<f64>,
-    xs: Vec<DVector<f64>>,
-    us: Vec<DVector<f64>>,
-    spare_us: Vec<DVector<f64>>,
-    /// For each new node, the previous node it continues (alignment buffer).
-    source: Vec<Option<usize>>,
-    /// For each previous node, whether it is kept (alignment buffer).
-    kept: Vec<bool>,
 }
 
 /// Model predictive controller over one of the four OCPs.
@@ -95,7 +78,7 @@ struct Horizon {
 /// The first cycle builds the problem and the solver. Every later cycle, with the gait rolled by
 /// one node, drops the nodes that left the horizon (recycled into a pool), appends the new tail
 /// nodes (from the pool when one of the same shape exists), updates every node's contacts,
-/// references and footholds in place ([`ForceModel::update`], [`SharedCost::update`]), sets
+/// references and footholds in place ([`ShootingProblem::update_model`]: no lock, no allocation), sets
 /// `x0`, and warm-starts from the previous solution shifted by one node. If the new horizon is not
 /// the previous one shifted by one node or unchanged (the caller skipped or reset), it is
 /// rebuilt. Runs `settings.iterations` iterations of FDDP (box-FDDP for the Δt OCP).
@@ -103,6 +86,11 @@ pub struct Mpc {
     settings: MpcSettings,
     layout: Vec<NodeKind>,
     horizon: Option<Horizon>,
+}
+
+/// The augmented state of `kind`'s OCP.
+fn state_layout(kind: OcpKind) -> StateLayout {
+    StateLayout(layout_of(kind))
 }
 
 fn layout_of(kind: OcpKind) -> ParamLayout {
@@ -170,19 +158,19 @@ impl Mpc {
     }
 
     /// A new node (allocates; only when the pool has none of this shape).
-    fn new_node(&self, input: &MpcInput, kind: &NodeKind) -> Result<(Node, Handle), OcpError> {
+    fn new_node(&self, input: &MpcInput, kind: &NodeKind) -> Result<Node, OcpError> {
         let s = &self.settings;
         let pl = layout_of(s.kind);
         Ok(match kind {
             NodeKind::Force(k) => {
                 let fm = Arc::new(self.force_model(input, *k, false));
-                (Node::new(Arc::new(HoldNode::new(fm.clone()))), Handle::Force(fm))
+                Node::new(Arc::new(HoldNode::new(fm)))
             }
             NodeKind::Step(k, mask) => {
                 let landing: Vec<usize> = (0..4).filter(|&i| mask[i]).collect();
                 let speed =
                     if pl.dt { landing.iter().map(|&i| self.speed_penalty(input, i, *k)).collect() } else { vec![] };
-                let cost = Arc::new(SharedCost::new(StepCost {
+                let cost = StepCost {
                     state_weights: s.weights.state,
                     x_ref: input.references[*k],
                     heuristic_weights: s.step_heuristic_weights,
@@ -191,41 +179,54 @@ impl Mpc {
                     landing,
                     speed,
                     layout: pl,
-                }));
-                (Node::new(Arc::new(step_node_shared(cost.clone())?)), Handle::Step(cost))
+                };
+                Node::new(Arc::new(step_node(cost)?))
             }
             NodeKind::Time(k) => {
-                let cost = Arc::new(SharedCost::new(TimeCost {
+                let cost = TimeCost {
                     state_weights: s.weights.state,
                     x_ref: input.references[*k],
                     dt_weight: s.dt_weight,
                     dt_ref: s.dt,
-                }));
-                let node = time_node_shared(pl, cost.clone(), s.dt * s.dt_bounds.0, s.dt * s.dt_bounds.1)?;
-                (Node::new(Arc::new(node)), Handle::Time(cost))
+                };
+                Node::new(Arc::new(time_node(pl, cost, s.dt * s.dt_bounds.0, s.dt * s.dt_bounds.1)?))
             }
         })
     }
 
-    /// Rewrites a node's description for this cycle (no allocation).
-    fn update_node(&self, input: &MpcInput, kind: &NodeKind, handle: &Handle) {
-        match (kind, handle) {
-            (NodeKind::Force(k), Handle::Force(fm)) => fm.update(self.force_spec(input, *k, false)),
-            (NodeKind::Step(k, mask), Handle::Step(c)) => c.update(|c| {
-                c.x_ref = input.references[*k];
-                c.heuristic = input.targets[*k];
-                let mut l = 0;
-                for i in 0..4 {
-                    if mask[i] {
-                        if let Some(p) = c.speed.get_mut(l) {
-                            *p = self.speed_penalty(input, i, *k);
+    /// Rewrites the description of running node `j` of `problem`, of kind `kind`, for this cycle
+    /// (in place, no allocation).
+    fn update_node(
+        &self,
+        problem: &mut ShootingProblem,
+        j: usize,
+        input: &MpcInput,
+        kind: &NodeKind,
+    ) -> Result<(), OcpError> {
+        let at = Location::Node(j);
+        match kind {
+            NodeKind::Force(k) => {
+                let spec = self.force_spec(input, *k, false);
+                problem.update_model(j, |h: &mut HoldNode| h.update_model(at, |fm: &mut ForceModel| fm.update(spec)))?
+            }
+            NodeKind::Step(k, mask) => problem.update_model(j, |n: &mut ParameterUpdateNode| {
+                n.update_cost(at, |c: &mut StepCost| {
+                    c.x_ref = input.references[*k];
+                    c.heuristic = input.targets[*k];
+                    let mut l = 0;
+                    for i in 0..4 {
+                        if mask[i] {
+                            if let Some(p) = c.speed.get_mut(l) {
+                                *p = self.speed_penalty(input, i, *k);
+                            }
+                            l += 1;
                         }
-                        l += 1;
                     }
-                }
-            }),
-            (NodeKind::Time(k), Handle::Time(c)) => c.update(|c| c.x_ref = input.references[*k]),
-            _ => unreachable!("a node's handle always matches its kind"),
+                })
+            })?,
+            NodeKind::Time(k) => problem.update_model(j, |n: &mut ParameterUpdateNode| {
+                n.update_cost(at, |c: &mut TimeCost| c.x_ref = input.references[*k])
+            })?,
         }
     }
 
@@ -235,18 +236,17 @@ impl Mpc {
     /// position in the air, which the previous cycle's landing point decided (a feedback loop;
     /// docs/closed-loop.md, "The start of a walk").
     fn write_x0(&self, input: &MpcInput, x0: &mut DVector<f64>) {
-        let pl = layout_of(self.settings.kind);
-        x0.as_mut_slice()[..12].copy_from_slice(&input.state);
-        if pl.feet {
-            let stance = input.gait.contacts(0);
-            for i in 0..4 {
-                let c = if stance[i] { input.feet[i] } else { self.settings.params.shoulders[i] };
-                x0[12 + 2 * i] = c[0];
-                x0[13 + 2 * i] = c[1];
+        let sl = state_layout(self.settings.kind);
+        x0.as_mut_slice()[sl.base()].copy_from_slice(&input.state);
+        let stance = input.gait.contacts(0);
+        for i in 0..4 {
+            if let Some(c) = sl.foothold(i) {
+                let p = if stance[i] { input.feet[i] } else { self.settings.params.shoulders[i] };
+                x0.as_mut_slice()[c].copy_from_slice(&p);
             }
         }
-        if let Some(i) = pl.dt_index() {
-            x0[12 + i] = self.settings.dt;
+        if let Some(i) = sl.dt() {
+            x0[i] = self.settings.dt;
         }
     }
 
@@ -271,169 +271,74 @@ impl Mpc {
 
     fn build(&mut self, input: &MpcInput) -> Result<(), OcpError> {
         let s = &self.settings;
-        let nx = 12 + layout_of(s.kind).np();
-        let mut entries = VecDeque::with_capacity(self.layout.len() + 8);
+        let sl = state_layout(s.kind);
+        let nx = sl.nx();
         let mut nodes = Vec::with_capacity(self.layout.len());
         for kind in &self.layout {
-            let (node, handle) = self.new_node(input, kind)?;
-            nodes.push(node.model().clone());
-            entries.push_back((kind.clone(), handle));
+            nodes.push(self.new_node(input, kind)?.model().clone());
         }
         let terminal = Arc::new(self.force_model(input, s.nodes, true));
+        // the problem is the only owner of every model (each is updated in place through it)
         let mut x0 = DVector::zeros(nx);
         self.write_x0(input, &mut x0);
-        let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal.clone())))?;
+        let pb = ShootingProblem::new(x0.clone(), nodes, Arc::new(HoldNode::new(terminal)))?;
         let kind = if s.kind == OcpKind::DtOptim { SolverKind::BoxFddp } else { SolverKind::Fddp };
-        let mut solver = DdpSolver::new(kind, pb);
-        super::register_force_node_shapes(&mut solver);
-        let mut horizon = Horizon {
-            solver,
-            entries,
-            terminal,
-            spares: Vec::new(),
-            x0,
-            xs: Vec::new(),
-            us: Vec::new(),
-            spare_us: Vec::new(),
-            source: Vec::new(),
-            kept: Vec::new(),
-        };
-        let (xs, us) = (&mut horizon.xs, &mut horizon.us);
+        let (mut xs, mut us) = (Vec::new(), Vec::new());
         for kind in &self.layout {
-            let mut x = horizon.x0.clone();
-            x.as_mut_slice()[..12].copy_from_slice(&input.references[kind.node()]);
+            let mut x = x0.clone();
+            x.as_mut_slice()[sl.base()].copy_from_slice(&input.references[kind.force_node()]);
             xs.push(x);
             let mut u = DVector::zeros(kind.nu());
             self.default_control(input, kind, &mut u);
             us.push(u);
         }
-        let mut xt = horizon.x0.clone();
-        xt.as_mut_slice()[..12].copy_from_slice(&input.references[s.nodes]);
+        let mut xt = x0.clone();
+        xt.as_mut_slice()[sl.base()].copy_from_slice(&input.references[s.nodes]);
         xs.push(xt);
-        xs[0].copy_from(&horizon.x0);
-        self.horizon = Some(horizon);
+        xs[0].copy_from(&x0);
+        let nodes = RecedingHorizon::new(self.layout.iter().cloned(), xs, us);
+        let mut solver = DdpSolver::new(kind, pb);
+        super::register_force_node_shapes(&mut solver);
+        self.horizon = Some(Horizon { solver, nodes, x0 });
         Ok(())
     }
 
-    /// Aligns the previous horizon with `self.layout`: each new node continues the previous node
-    /// it was one step earlier (or the same node when the horizon did not move); previous nodes
-    /// that left, or have no counterpart, are removed; new nodes are inserted. Returns false when
-    /// no previous node can be kept.
-    fn align(&self, h: &mut Horizon) -> bool {
-        let old = h.entries.len();
-        let unchanged = old == self.layout.len() && h.entries.iter().zip(&self.layout).all(|((k, _), l)| k == l);
-        h.source.clear();
-        h.kept.clear();
-        h.kept.resize(old, false);
-        if unchanged {
-            h.source.extend((0..old).map(Some));
-            h.kept.iter_mut().for_each(|k| *k = true);
-            return true;
-        }
-        let continues = |i: usize, l: &NodeKind| h.entries[i].0.shifted().as_ref() == Some(l);
-        let mut i = 0;
-        for l in &self.layout {
-            while i < old && h.entries[i].0.shifted().is_none() {
-                i += 1;
-            }
-            if i < old && continues(i, l) {
-                h.source.push(Some(i));
-                h.kept[i] = true;
-                i += 1;
-            } else if i + 1 < old && continues(i + 1, l) {
-                h.source.push(Some(i + 1));
-                h.kept[i + 1] = true;
-                i += 2;
-            } else {
-                h.source.push(None);
-            }
-        }
-        h.kept.iter().any(|k| *k)
-    }
-
-    /// Shifts the persistent horizon to `self.layout` in place; false if it must be rebuilt.
+    /// Shifts the persistent horizon to `self.layout` in place ([`RecedingHorizon`]); false if
+    /// it must be rebuilt.
     fn shift(&mut self, input: &MpcInput) -> Result<bool, OcpError> {
         let Some(mut h) = self.horizon.take() else { return Ok(false) };
-        if !self.align(&mut h) {
+        if !h.nodes.align(&self.layout) {
             return Ok(false);
         }
-        let old = h.entries.len();
         // warm start from the previous solution, node by node (before the problem changes)
-        {
-            let (pxs, pus) = (h.solver.xs(), h.solver.us());
-            let have = pxs.len() == old + 1 && pus.len() == old;
-            for j in 0..self.layout.len() {
-                let nu = self.layout[j].nu();
-                if j >= h.us.len() {
-                    h.us.push(DVector::zeros(nu));
+        let sl = state_layout(self.settings.kind);
+        h.nodes.shift_warm_start(
+            &self.layout,
+            (h.solver.xs(), h.solver.us()),
+            h.x0.len(),
+            |kind, u| self.default_control(input, kind, u),
+            |kind, x, last| {
+                let k = kind.map(|l| l.force_node()).unwrap_or(self.settings.nodes);
+                if let Some(last) = last {
+                    x.as_mut_slice()[sl.params()].copy_from_slice(&last.as_slice()[sl.params()]);
                 }
-                if h.us[j].len() != nu {
-                    let fresh = match h.spare_us.iter().position(|v| v.len() == nu) {
-                        Some(i) => h.spare_us.swap_remove(i),
-                        None => DVector::zeros(nu),
-                    };
-                    let old_u = std::mem::replace(&mut h.us[j], fresh);
-                    h.spare_us.push(old_u);
-                }
-                match h.source[j] {
-                    Some(i) if have => h.us[j].copy_from(&pus[i]),
-                    _ => self.default_control(input, &self.layout[j], &mut h.us[j]),
-                }
-            }
-            let nx = h.x0.len();
-            while h.xs.len() < self.layout.len() + 1 {
-                h.xs.push(DVector::zeros(nx));
-            }
-            for j in 0..=self.layout.len() {
-                let src = if j == self.layout.len() { Some(old) } else { h.source[j] };
-                match src {
-                    Some(i) if have => h.xs[j].copy_from(&pxs[i]),
-                    _ => {
-                        let k = self.layout.get(j).map(|l| l.node()).unwrap_or(self.settings.nodes);
-                        if have {
-                            h.xs[j].as_mut_slice()[12..].copy_from_slice(&pxs[old].as_slice()[12..]);
-                        }
-                        h.xs[j].as_mut_slice()[..12].copy_from_slice(&input.references[k]);
-                    }
-                }
-            }
-        }
-        // remove the previous nodes that are not kept (from the back, so indices stay valid)
-        for i in (0..old).rev() {
-            if !h.kept[i] {
-                let node = h.solver.problem_mut().remove_node(i)?;
-                let (kind, handle) = h.entries.remove(i).expect("i < len");
-                h.spares.push((kind, node, handle));
-            }
-        }
-        // insert the new ones (in order, so positions match the layout)
-        for j in 0..self.layout.len() {
-            if h.source[j].is_some() {
-                continue;
-            }
-            let kind = self.layout[j].clone();
-            let (node, handle) = match h.spares.iter().position(|(k, _, _)| k.same_shape(&kind)) {
-                Some(i) => {
-                    let (_, node, handle) = h.spares.swap_remove(i);
-                    (node, handle)
-                }
-                None => self.new_node(input, &kind)?,
-            };
-            h.solver.problem_mut().insert_node(j, node)?;
-            h.entries.insert(j, (kind, handle));
-        }
-        for (e, l) in h.entries.iter_mut().zip(&self.layout) {
-            e.0 = l.clone();
-        }
+                x.as_mut_slice()[sl.base()].copy_from_slice(&input.references[k]);
+            },
+        );
+        h.nodes.reshape(h.solver.problem_mut(), &self.layout, |kind| self.new_node(input, kind))?;
         // this cycle's references, contacts and footholds
-        for (kind, handle) in &h.entries {
-            self.update_node(input, kind, handle);
+        let problem = h.solver.problem_mut();
+        for (j, kind) in h.nodes.kinds().iter().enumerate() {
+            self.update_node(problem, j, input, kind)?;
         }
-        h.terminal.update(self.force_spec(input, self.settings.nodes, true));
+        let spec = self.force_spec(input, self.settings.nodes, true);
+        problem.update_terminal(|t: &mut HoldNode| {
+            t.update_model(Location::Terminal, |fm: &mut ForceModel| fm.update(spec))
+        })??;
         let mut x0 = std::mem::replace(&mut h.x0, DVector::zeros(0));
         self.write_x0(input, &mut x0);
         h.solver.problem_mut().set_x0(x0.as_slice())?;
-        h.xs[0].copy_from(&x0);
+        h.nodes.set_first_state(&x0);
         h.x0 = x0;
         self.horizon = Some(h);
         Ok(true)
@@ -464,7 +369,10 @@ impl Mpc {
     /// The prepared solver and its warm start (after [`Self::prepare`]), for benchmarks.
     pub fn prepared(&mut self) -> Option<PreparedCycle<'_>> {
         let len = self.layout.len();
-        self.horizon.as_mut().map(|h| (&mut h.solver, &h.xs[..len + 1], &h.us[..len]))
+        self.horizon.as_mut().map(|h| {
+            let (xs, us) = h.nodes.warm_start(len);
+            (&mut h.solver, xs, us)
+        })
     }
 
     /// One MPC cycle.
@@ -481,6 +389,7 @@ impl Mpc {
     }
 
     fn output(&self, input: &MpcInput, status: SolveStatus, solve_ms: f64) -> MpcOutput {
+        let sl = state_layout(self.settings.kind);
         let h = self.horizon.as_ref().expect("solved");
         let (xs, us) = (h.solver.xs(), h.solver.us());
         let layout = &self.layout;
@@ -493,7 +402,7 @@ impl Mpc {
         for (j, node) in layout.iter().enumerate() {
             if matches!(node, NodeKind::Force(_)) {
                 let mut x = [0.0; 12];
-                x.copy_from_slice(&xs[j].as_slice()[..12]);
+                x.copy_from_slice(&xs[j].as_slice()[sl.base()]);
                 predicted.push(x);
                 let mut f = [0.0; 12];
                 f.copy_from_slice(us[j].as_slice());
@@ -501,21 +410,20 @@ impl Mpc {
             }
         }
         let mut x = [0.0; 12];
-        x.copy_from_slice(&xs[layout.len()].as_slice()[..12]);
+        x.copy_from_slice(&xs[layout.len()].as_slice()[sl.base()]);
         predicted.push(x);
-        let pl = layout_of(self.settings.kind);
         let mut footholds = input.targets[0];
-        if pl.feet {
-            for i in 0..4 {
+        for i in 0..4 {
+            if let Some(c) = sl.foothold(i) {
                 // the foothold held after the first step node moving this foot, else the current one
                 let after = layout.iter().position(|nd| matches!(nd, NodeKind::Step(_, l) if l[i]));
                 let y = &xs[after.map(|j| j + 1).unwrap_or(0)];
-                footholds[i] = [y[12 + 2 * i], y[13 + 2 * i]];
+                footholds[i].copy_from_slice(&y.as_slice()[c]);
             }
         }
-        let phase_dt = pl.dt.then(|| {
+        let phase_dt = sl.dt().map(|dti| {
             let after = layout.iter().position(|nd| matches!(nd, NodeKind::Time(1))).map(|j| j + 1).unwrap_or(0);
-            xs[after][20]
+            xs[after][dti]
         });
         let phase_dts = layout
             .iter()

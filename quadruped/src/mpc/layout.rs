@@ -2,6 +2,7 @@
 
 use super::settings::OcpKind;
 use crate::planning::Gait;
+use ocp_core::HorizonNode;
 
 /// One node of the horizon.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -16,7 +17,7 @@ pub enum NodeKind {
 
 impl NodeKind {
     /// The force-node index the node belongs to.
-    pub fn node(&self) -> usize {
+    pub fn force_node(&self) -> usize {
         match self {
             NodeKind::Force(k) | NodeKind::Step(k, _) | NodeKind::Time(k) => *k,
         }
@@ -24,7 +25,7 @@ impl NodeKind {
     /// The same node one MPC step later (index − 1), if it still exists (step and time nodes
     /// only exist before nodes `k ≥ 1`).
     pub fn shifted(&self) -> Option<NodeKind> {
-        let k = self.node().checked_sub(1)?;
+        let k = self.force_node().checked_sub(1)?;
         if k == 0 && !matches!(self, NodeKind::Force(_)) {
             return None;
         }
@@ -80,5 +81,18 @@ impl NodeKind {
             NodeKind::Step(_, l) => 2 * l.iter().filter(|b| **b).count(),
             NodeKind::Time(_) => 1,
         }
+    }
+}
+
+/// The MPC's nodes as nodes of an [`ocp_core::RecedingHorizon`].
+impl HorizonNode for NodeKind {
+    fn shifted(&self) -> Option<Self> {
+        NodeKind::shifted(self)
+    }
+    fn same_shape(&self, other: &Self) -> bool {
+        NodeKind::same_shape(self, other)
+    }
+    fn nu(&self) -> usize {
+        NodeKind::nu(self)
     }
 }
