@@ -1,7 +1,7 @@
 //! Small dense kernels of the Riccati pass, written in column (axpy) form so LLVM vectorises them,
 //! and compiled twice: with AVX2 + FMA (selected at run time when the CPU has them) and for the
 //! baseline target. At the block sizes of optimal control (6–40) they beat general-purpose GEMM
-//! dispatch (faer: ~8 µs per 12×12 node here, these kernels ~1 µs; see `docs/solvers.md`).
+//! dispatch, whose per-call cost dominates there (see `docs/solvers.md`, Performance).
 //!
 //! All matrices are column-major slices: entry `(i, j)` of an `r × c` matrix is `m[j·r + i]`.
 
