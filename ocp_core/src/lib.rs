@@ -14,6 +14,7 @@
 //! | errors | [`OcpError`], [`Location`] |
 //! | proving hot paths allocation-free in tests | [`alloc_count`] |
 //! | run-time AVX2/FMA selection and 4-lane arithmetic for vectorised kernels | [`simd`] |
+//! | the dense Cholesky factorisation and its triangular solves, in place | [`cholesky`] |
 //!
 //! Linear algebra: nalgebra's dynamic, column-major [`DVector`]/[`DMatrix`] in every data, so
 //! the solvers' kernels work on their contiguous slices without copying.
@@ -23,6 +24,7 @@
 pub mod action;
 pub mod alloc_count;
 pub mod check;
+pub mod cholesky;
 #[doc(hidden)]
 pub mod doc_support;
 pub mod downcast;

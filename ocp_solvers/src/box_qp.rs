@@ -2,6 +2,8 @@
 //!
 //! `min_x ½xᵀHx + qᵀx  s.t.  lb ≤ x ≤ ub`, with `H` symmetric positive definite on the free set.
 
+use ocp_core::cholesky::{factor_in_place, solve_in_place, NotPositiveDefinite};
+use ocp_core::simd::Plain;
 use ocp_core::DMatrix;
 
 /// Outcome of one box-QP solve.
@@ -14,10 +16,6 @@ pub struct BoxQpInfo {
     /// Number of free variables at the solution.
     pub nfree: usize,
 }
-
-/// The reduced Hessian `H_ff` was not positive definite.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct NotPositiveDefinite;
 
 /// Preallocated projected-Newton solver for problems of up to `capacity` variables.
 ///
@@ -72,45 +70,21 @@ impl BoxQp {
         f
     }
 
-    /// Cholesky of `H_ff` into `chol` (lower, row-major nf × nf).
+    /// Cholesky of `H_ff` into `chol` (column-major `nf × nf`, `L` in the lower triangle).
     fn factor_free(&mut self, h: &DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
         let nf = self.free.len();
-        for a in 0..nf {
-            for b in 0..=a {
-                let mut s = h[(self.free[a], self.free[b])];
-                for c in 0..b {
-                    s -= self.chol[a * nf + c] * self.chol[b * nf + c];
-                }
-                if a == b {
-                    if s <= 0.0 || !s.is_finite() {
-                        return Err(NotPositiveDefinite);
-                    }
-                    self.chol[a * nf + a] = s.sqrt();
-                } else {
-                    self.chol[a * nf + b] = s / self.chol[b * nf + b];
-                }
+        for (b, &fb) in self.free.iter().enumerate() {
+            for (a, &fa) in self.free.iter().enumerate().skip(b) {
+                self.chol[b * nf + a] = h[(fa, fb)];
             }
         }
-        Ok(())
+        factor_in_place::<Plain>(&mut self.chol[..nf * nf], nf)
     }
 
     /// In place `r ← H_ff⁻¹ r` for a vector over the free set (size `free().len()`).
     pub fn solve_free(&self, r: &mut [f64]) {
         let nf = self.free.len();
-        for a in 0..nf {
-            let mut s = r[a];
-            for c in 0..a {
-                s -= self.chol[a * nf + c] * r[c];
-            }
-            r[a] = s / self.chol[a * nf + a];
-        }
-        for a in (0..nf).rev() {
-            let mut s = r[a];
-            for c in a + 1..nf {
-                s -= self.chol[c * nf + a] * r[c];
-            }
-            r[a] = s / self.chol[a * nf + a];
-        }
+        solve_in_place(&self.chol[..nf * nf], nf, r);
     }
 
     /// Solves the box QP from the warm start `x` (clamped into the box first). `h` must be

@@ -24,9 +24,10 @@ mod options;
 pub mod riccati;
 mod solver;
 
-pub use box_qp::{BoxQp, BoxQpInfo, NotPositiveDefinite};
+pub use box_qp::{BoxQp, BoxQpInfo};
 pub use callback::{format_row, Callback, IterationInfo, SolverLog, VerboseCallback, VERBOSE_HEADER};
 pub use ddp::{DdpSolver, SolverKind};
 pub use kkt::KktSolver;
+pub use ocp_core::cholesky::NotPositiveDefinite;
 pub use options::SolverOptions;
 pub use solver::{NonFiniteQuantity, SolveStatus, Solver};

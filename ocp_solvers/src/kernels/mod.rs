@@ -127,30 +127,6 @@ macro_rules! for_each_const {
 
 pub(crate) use for_each_const;
 
-/// In-place Cholesky `A = LLᵀ` of the lower triangle of an `n × n` matrix (right-looking,
-/// column axpys). Returns false on a non-positive or non-finite pivot.
-#[inline(always)]
-pub(crate) fn cholesky<A: Arith>(l: &mut [f64], n: usize) -> bool {
-    for k in 0..n {
-        let d = l[k * n + k];
-        if d <= 0.0 || !d.is_finite() {
-            return false;
-        }
-        let d = d.sqrt();
-        l[k * n + k] = d;
-        let inv = 1.0 / d;
-        for i in k + 1..n {
-            l[k * n + i] *= inv;
-        }
-        for j in k + 1..n {
-            let ljk = l[k * n + j];
-            let (head, tail) = l.split_at_mut(j * n);
-            axpy::<A>(&mut tail[j..n], -ljk, &head[k * n + j..k * n + n]);
-        }
-    }
-    true
-}
-
 /// Solves `R·(L·Lᵀ) = B` in place (`R` is `m × n` holding `B`; `L` is the `n × n` Cholesky factor),
 /// i.e. `R = B·Quu⁻¹`: the transposed gains `[K k]ᵀ` when `B = [Qux | Qu]ᵀ`.
 #[inline(always)]
@@ -204,6 +180,7 @@ pub(crate) use dispatch;
 mod tests {
     use super::*;
     use nalgebra::DMatrix;
+    use ocp_core::cholesky::factor_in_place;
 
     #[test]
     fn gemm_cholesky_and_solve_match_nalgebra() {
@@ -217,7 +194,7 @@ mod tests {
         let g = DMatrix::from_fn(4, 4, |i, j| ((i * 4 + j) as f64 * 0.37).sin());
         let spd = &g * g.transpose() + DMatrix::identity(4, 4);
         let mut l = spd.clone();
-        assert!(cholesky::<Fused>(l.as_mut_slice(), 4));
+        assert!(factor_in_place::<Fused>(l.as_mut_slice(), 4).is_ok());
         let l = l.lower_triangle();
         assert!((&l * l.transpose() - &spd).amax() < 1e-13);
         let bm = DMatrix::from_fn(3, 4, |i, j| (i + j) as f64);
@@ -225,7 +202,7 @@ mod tests {
         solve_right_llt::<Plain>(r.as_mut_slice(), l.as_slice(), 3, 4);
         assert!((r * &spd - bm).amax() < 1e-12);
         let mut not_pd = -DMatrix::<f64>::identity(2, 2);
-        assert!(!cholesky::<Plain>(not_pd.as_mut_slice(), 2));
+        assert!(factor_in_place::<Plain>(not_pd.as_mut_slice(), 2).is_err());
     }
 
     fn check_register_kernels<A: Arith>() {

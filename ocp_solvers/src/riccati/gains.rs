@@ -2,7 +2,8 @@
 //! `[K k]ᵀ = [Qxu; Quᵀ]·(Quu + shift·I)⁻¹`.
 
 use super::factor::{StageFactor, MAX_REGISTER_NU};
-use crate::kernels::{cholesky, for_each_const, ldl4, solve_panels, solve_right_llt, solve_scalar, Arith};
+use crate::kernels::{for_each_const, ldl4, solve_panels, solve_right_llt, solve_scalar, Arith};
+use ocp_core::cholesky::factor_in_place;
 
 /// Register-panel gains for `nu` padded to `C`: `LDLᵀ` of the padded `Quu + shift·I`, then
 /// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed
@@ -147,7 +148,7 @@ fn column_gains<A: Arith>(f: &mut StageFactor, shift: f64, kfb: &mut [f64], kff:
         }
         f.quu[(j, j)] += shift;
     }
-    if !cholesky::<A>(f.quu.as_mut_slice(), nu) {
+    if factor_in_place::<A>(f.quu.as_mut_slice(), nu).is_err() {
         return false;
     }
     let m = ndx + 1;

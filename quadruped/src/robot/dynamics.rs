@@ -2,13 +2,14 @@
 
 use nalgebra::DVector;
 
-use super::cholesky::{cholesky_in_place, cholesky_solve_in_place};
 use super::crba::crba;
 use super::data::Data;
 use super::error::{check_vec, Result};
 use super::kinematics::{forward_kinematics, forward_kinematics_vel};
 use super::model::Model;
 use super::rnea::nonlinear_effects;
+use ocp_core::cholesky::{factor_in_place, solve_in_place};
+use ocp_core::simd::Plain;
 
 /// Forward dynamics `v̇ = M(q)⁻¹ (τ − h(q, v))` by CRBA, RNEA and a dense Cholesky factorisation.
 ///
@@ -25,11 +26,11 @@ pub fn forward_dynamics<'a>(
     crba(model, data, q)?;
     nonlinear_effects(model, data, q, v)?;
     data.chol.copy_from(&data.mass_matrix);
-    cholesky_in_place(&mut data.chol)?;
+    factor_in_place::<Plain>(data.chol.as_mut_slice(), model.nv)?;
     for k in 0..model.nv {
         data.ddq[k] = tau[k] - data.nle[k];
     }
-    cholesky_solve_in_place(&data.chol, data.ddq.as_mut_slice());
+    solve_in_place(data.chol.as_slice(), model.nv, data.ddq.as_mut_slice());
     Ok(&data.ddq)
 }
 

@@ -62,6 +62,12 @@ pub enum RobotError {
     Unreachable(String),
 }
 
+impl From<ocp_core::cholesky::NotPositiveDefinite> for RobotError {
+    fn from(e: ocp_core::cholesky::NotPositiveDefinite) -> Self {
+        RobotError::NotPositiveDefinite { row: e.row, pivot: e.pivot }
+    }
+}
+
 /// Shorthand result type of the rigid-body module.
 pub type Result<T> = std::result::Result<T, RobotError>;
 

@@ -22,7 +22,6 @@
 // Index loops mirror the algorithms' equations (rows, columns, bodies); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
-mod cholesky;
 mod configuration;
 mod crba;
 mod data;
@@ -39,7 +38,6 @@ mod rnea;
 mod se3;
 pub mod solo12;
 
-pub use cholesky::{cholesky_backward_in_place, cholesky_forward_in_place, cholesky_in_place, cholesky_solve_in_place};
 pub use configuration::{base_placement, integrate, neutral, write_base};
 pub use crba::crba;
 pub use data::Data;

@@ -33,10 +33,12 @@ use super::contact::solve_pgs;
 use super::error::SimError;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
 use crate::robot::nonlinear_effects_same_q;
+use crate::robot::RobotError;
 use crate::robot::{
-    base_placement, cholesky_backward_in_place, cholesky_forward_in_place, cholesky_in_place, cholesky_solve_in_place,
-    crba, frame_jacobian_into, integrate, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
+    base_placement, crba, frame_jacobian_into, integrate, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
 };
+use ocp_core::cholesky::{factor_in_place, solve_in_place, solve_lower_in_place, solve_upper_in_place};
+use ocp_core::simd::Plain;
 
 const MAX_WRENCHES: usize = 8;
 
@@ -185,7 +187,7 @@ impl BuiltinSimulator {
             let (tau, damp) = if k >= 6 { (self.tau_applied[k - 6], b * self.v[k]) } else { (0.0, 0.0) };
             self.col[k] = tau + self.gen_force[k] - self.data.nle[k] - damp;
         }
-        cholesky_solve_in_place(&self.m_tilde, &mut self.col);
+        solve_in_place(self.m_tilde.as_slice(), self.model.nv, &mut self.col);
     }
 
     /// `tmp ← M̃⁻¹Jᵀλ = L⁻ᵀ(Z λ)` for the first `n` impulse components, with `Z = L⁻¹Jᵀ` in `y`.
@@ -201,7 +203,7 @@ impl BuiltinSimulator {
                 }
             }
         }
-        cholesky_backward_in_place(&self.m_tilde, &mut self.tmp);
+        solve_upper_in_place(self.m_tilde.as_slice(), nv, &mut self.tmp);
     }
 
     fn substep(&mut self, h: f64) -> Result<(), SimError> {
@@ -216,7 +218,7 @@ impl BuiltinSimulator {
         for k in 6..nv {
             self.m_tilde[(k, k)] += h * b;
         }
-        cholesky_in_place(&mut self.m_tilde)?;
+        factor_in_place::<Plain>(self.m_tilde.as_mut_slice(), nv).map_err(RobotError::from)?;
         // Contacts.
         self.active.clear();
         let margin = self.config.contact.activation_margin;
@@ -250,7 +252,7 @@ impl BuiltinSimulator {
                 for k in 0..nv {
                     self.col[k] = self.jc[(j, k)];
                 }
-                cholesky_forward_in_place(&self.m_tilde, &mut self.col);
+                solve_lower_in_place(self.m_tilde.as_slice(), nv, &mut self.col);
                 self.y.column_mut(j).copy_from_slice(&self.col);
             }
         }
