@@ -8,7 +8,7 @@ use ocp::core::{
     HoldNode, ParameterUpdate, ParameterUpdateNode, ParametricActionModel, ParametricData, ShootingProblem,
     StateManifold, VectorState,
 };
-use ocp::solvers::{DdpSolver, SolveStatus, Solver, VerboseCallback};
+use ocp::solvers::{DdpSolver, SolveArgs, SolveStatus, Solver, VerboseCallback};
 use std::error::Error;
 use std::sync::Arc;
 
@@ -98,7 +98,7 @@ fn solve_the_cart() -> Result<(DdpSolver, Arc<dyn ActionModel>), Box<dyn Error>>
     let problem = ShootingProblem::new(x0, vec![model.clone(); 60], model.clone())?;
     let mut solver = DdpSolver::fddp(problem);
     solver.add_callback(Box::new(VerboseCallback::default()));
-    let status = solver.solve(&[], &[], 50, false, None)?;
+    let status = solver.solve(SolveArgs::cold().max_iter(50))?;
     assert_eq!(status, SolveStatus::Converged);
     let end = solver.xs().last().expect("non-empty");
     println!("cart: {status:?} in {} iterations, ends at s = {:.3} m", solver.iterations(), end[0]);
@@ -118,7 +118,7 @@ fn run_mpc_cycles(solver: &mut DdpSolver, model: &Arc<dyn ActionModel>) -> Resul
         us.push(us.last().expect("non-empty").clone());
         solver.problem_mut().circular_append(model.clone())?;
         solver.problem_mut().set_x0(x1.as_slice())?;
-        let status = solver.solve(&xs, &us, 5, false, None)?;
+        let status = solver.solve(SolveArgs::from_guess(&xs, &us).max_iter(5))?;
         assert!(status.converged() && solver.iterations() <= 3);
     }
     Ok(())
@@ -178,7 +178,7 @@ fn choose_the_target() -> Result<(), Box<dyn Error>> {
     running.extend(std::iter::repeat_n(hold.clone(), 60));
     let problem = ShootingProblem::new(DVector::from_vec(vec![0.0, 0.0, 0.0]), running, hold)?;
     let mut solver = DdpSolver::box_fddp(problem);
-    let status = solver.solve(&[], &[], 100, false, None)?;
+    let status = solver.solve(SolveArgs::cold().max_iter(100))?;
     let target = solver.xs()[1][2];
     println!("augmented cart: {status:?}, chose s* = {target:.3} (bounds [0.5, 0.8])");
     assert!((0.5..=0.8).contains(&target));

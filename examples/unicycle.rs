@@ -5,7 +5,7 @@
 
 use ocp::core::{check_action_model, ActionModel, CheckOptions, DVector, ShootingProblem};
 use ocp::models::Unicycle;
-use ocp::solvers::{DdpSolver, Solver, VerboseCallback};
+use ocp::solvers::{DdpSolver, SolveArgs, Solver, VerboseCallback};
 use std::sync::Arc;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 2. Solve from a cold start.
     let mut solver = DdpSolver::fddp(problem);
     solver.add_callback(Box::new(VerboseCallback::default()));
-    let status = solver.solve(&[], &[], 100, false, None)?;
+    let status = solver.solve(SolveArgs::cold().max_iter(100))?;
     let xt = solver.xs().last().expect("horizon is not empty");
     println!(
         "{status:?} after {} iterations: cost {:.6}, final state ({:.4}, {:.4}, {:.4})",
@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         us.push(us.last().expect("non-empty").clone());
         solver.problem_mut().circular_append(model.clone())?;
         solver.problem_mut().set_x0(x1.as_slice())?;
-        let status = solver.solve(&xs, &us, 10, false, None)?;
+        let status = solver.solve(SolveArgs::from_guess(&xs, &us).max_iter(10))?;
         println!("MPC cycle {cycle}: {status:?} in {} iterations, cost {:.6}", solver.iterations(), solver.cost());
     }
     Ok(())

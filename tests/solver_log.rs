@@ -8,7 +8,7 @@
 
 use ocp::core::{ActionModel, DVector, ShootingProblem};
 use ocp::models::Unicycle;
-use ocp::solvers::{DdpSolver, Solver, SolverLog};
+use ocp::solvers::{DdpSolver, SolveArgs, Solver, SolverLog};
 use std::sync::Arc;
 
 fn run_log() -> String {
@@ -19,7 +19,7 @@ fn run_log() -> String {
     let us: Vec<DVector<f64>> = (0..50).map(|_| DVector::from_vec(vec![0.1, -0.1])).collect();
     let mut s = DdpSolver::fddp(pb);
     s.add_callback(Box::new(SolverLog::default()));
-    let status = s.solve(&xs, &us, 100, false, None).unwrap();
+    let status = s.solve(SolveArgs::from_guess(&xs, &us).max_iter(100)).unwrap();
     let cbs = s.take_callbacks();
     let log = cbs[0].as_any().downcast_ref::<SolverLog>().unwrap();
     format!("{}status: {status:?} after {} iterations\n", log.to_table(), s.iterations())

@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ocp_core::{ActionModel, ControlBounds, DVector, ShootingProblem};
 use ocp_models::{LqrModel, Unicycle};
-use ocp_solvers::{DdpSolver, Solver};
+use ocp_solvers::{DdpSolver, SolveArgs, Solver};
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -23,8 +23,8 @@ fn lqr(t: usize, bounds: Option<f64>) -> ShootingProblem {
 fn one_iteration(c: &mut Criterion, name: &str, mut s: DdpSolver) {
     let us0 = s.problem().zero_controls();
     let xs0 = vec![s.problem().x0().clone(); s.problem().horizon() + 1];
-    s.solve(&xs0, &us0, 1, false, None).unwrap();
-    c.bench_function(name, |b| b.iter(|| black_box(s.solve(&xs0, &us0, 1, false, None).unwrap())));
+    s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(1)).unwrap();
+    c.bench_function(name, |b| b.iter(|| black_box(s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(1)).unwrap())));
 }
 
 fn benches(c: &mut Criterion) {
@@ -40,15 +40,15 @@ fn benches(c: &mut Criterion) {
     let mut pb = lqr(16, Some(0.05));
     let us0 = pb.zero_controls();
     let xs0 = pb.rollout_vec(&us0).unwrap();
-    s.solve(&xs0, &us0, 100, true, None).unwrap();
+    s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100).feasible()).unwrap();
     c.bench_function("box_fddp_solve/lqr12_T16_boxed_feasible_start", |b| {
-        b.iter(|| black_box(s.solve(&xs0, &us0, 100, true, None).unwrap()))
+        b.iter(|| black_box(s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100).feasible()).unwrap()))
     });
     let uni: Arc<dyn ActionModel> = Arc::new(Unicycle::new());
     let pb = ShootingProblem::new(DVector::from_vec(vec![-1.0, -1.0, 1.0]), vec![uni.clone(); 100], uni).unwrap();
     let mut s = DdpSolver::fddp(pb);
     c.bench_function("fddp_solve/unicycle_T100", |b| {
-        b.iter(|| black_box(s.solve(&[], &[], 100, false, None).unwrap()))
+        b.iter(|| black_box(s.solve(SolveArgs::cold().max_iter(100)).unwrap()))
     });
 }
 

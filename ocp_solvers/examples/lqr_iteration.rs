@@ -5,7 +5,7 @@
 
 use ocp_core::{ActionModel, DVector, ShootingProblem};
 use ocp_models::LqrModel;
-use ocp_solvers::{DdpSolver, Solver};
+use ocp_solvers::{DdpSolver, SolveArgs, Solver};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -21,7 +21,7 @@ fn main() {
     for _ in 0..50 {
         let t = Instant::now();
         for _ in 0..n {
-            std::hint::black_box(s.solve(&xs0, &us0, 1, false, None).unwrap());
+            std::hint::black_box(s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(1)).unwrap());
         }
         batches.push(t.elapsed().as_secs_f64() * 1e6 / n as f64);
     }

@@ -16,7 +16,7 @@
 use ocp_core::{ActionModel, DVector, ShootingProblem};
 use ocp_models::{LqrModel, Unicycle};
 use ocp_solvers::riccati::FixedShape;
-use ocp_solvers::{DdpSolver, Solver};
+use ocp_solvers::{DdpSolver, SolveArgs, Solver};
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
@@ -82,7 +82,7 @@ impl Case {
         let us0 = solver.problem().zero_controls();
         let xs0 = vec![solver.problem().x0().clone(); t + 1];
         // the first solve allocates the buffers
-        solver.solve(&xs0, &us0, 1, false, None).expect("valid guess");
+        solver.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(1)).expect("valid guess");
         Self { name, nx, nu, t, solver, xs0, us0 }
     }
 
@@ -90,7 +90,7 @@ impl Case {
     fn batch(&mut self, n: usize) -> f64 {
         let start = Instant::now();
         for _ in 0..n {
-            black_box(self.solver.solve(&self.xs0, &self.us0, 1, false, None).expect("valid guess"));
+            black_box(self.solver.solve(SolveArgs::from_guess(&self.xs0, &self.us0).max_iter(1)).expect("valid guess"));
         }
         start.elapsed().as_secs_f64() * 1e6 / n as f64
     }

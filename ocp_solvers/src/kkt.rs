@@ -1,6 +1,7 @@
 //! Dense KKT reference: the whole-trajectory Newton step of the multiple-shooting problem.
 
 use crate::callback::{Callback, IterationInfo};
+use crate::solve_args::SolveArgs;
 use crate::solver::{NonFiniteQuantity, SolveStatus, Solver};
 use ocp_core::{DMatrix, DVector, OcpError, Result, ShootingProblem};
 
@@ -108,14 +109,8 @@ impl KktSolver {
 }
 
 impl Solver for KktSolver {
-    fn solve(
-        &mut self,
-        init_xs: &[DVector<f64>],
-        init_us: &[DVector<f64>],
-        max_iter: usize,
-        _is_feasible: bool,
-        _init_reg: Option<f64>,
-    ) -> Result<SolveStatus> {
+    fn solve(&mut self, args: SolveArgs<'_>) -> Result<SolveStatus> {
+        let SolveArgs { xs: init_xs, us: init_us, max_iter, .. } = args;
         let t_end = self.problem.horizon();
         self.us = if init_us.is_empty() { self.problem.zero_controls() } else { init_us.to_vec() };
         self.xs = if init_xs.is_empty() { vec![self.problem.x0().clone(); t_end + 1] } else { init_xs.to_vec() };

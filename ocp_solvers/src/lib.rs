@@ -22,6 +22,7 @@ mod kernels;
 mod kkt;
 mod options;
 pub mod riccati;
+mod solve_args;
 mod solver;
 
 pub use box_qp::{BoxQp, BoxQpInfo};
@@ -30,4 +31,5 @@ pub use ddp::{DdpSolver, SolverKind};
 pub use kkt::KktSolver;
 pub use ocp_core::cholesky::NotPositiveDefinite;
 pub use options::SolverOptions;
+pub use solve_args::{SolveArgs, DEFAULT_MAX_ITER};
 pub use solver::{NonFiniteQuantity, SolveStatus, Solver};

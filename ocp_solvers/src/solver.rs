@@ -1,6 +1,7 @@
 //! The solver interface shared by every algorithm.
 
 use crate::callback::Callback;
+use crate::solve_args::SolveArgs;
 use ocp_core::{DMatrix, DVector, DataBlock, Result, ShootingProblem};
 use std::fmt;
 
@@ -60,24 +61,11 @@ impl SolveStatus {
 /// What an iterative solver offers: solve from a warm start, then read the trajectory, the
 /// feedback policy `u = ū − k − K·(x ⊖ x̄)` and the convergence measures.
 pub trait Solver {
-    /// Solves from `(init_xs, init_us)` with at most `max_iter` iterations.
-    ///
-    /// - `init_xs`: `T + 1` states, or empty (then `x0` everywhere, or the rollout of the
-    ///   controls when `is_feasible`);
-    /// - `init_us`: `T` controls of each node's size, or empty (zeros);
-    /// - `is_feasible`: declares that `init_xs` is the rollout of `init_us` from `x0`
-    ///   (checked: a guess whose gaps exceed round-off is an error);
-    /// - `init_reg`: the initial regularisation (default [`crate::SolverOptions::reg_min`]).
+    /// Solves from the guess and within the budget of `args` ([`SolveArgs`]: e.g.
+    /// `SolveArgs::from_guess(&xs, &us).max_iter(10)`).
     ///
     /// Errors only on malformed input; what happened numerically is the [`SolveStatus`].
-    fn solve(
-        &mut self,
-        init_xs: &[DVector<f64>],
-        init_us: &[DVector<f64>],
-        max_iter: usize,
-        is_feasible: bool,
-        init_reg: Option<f64>,
-    ) -> Result<SolveStatus>;
+    fn solve(&mut self, args: SolveArgs<'_>) -> Result<SolveStatus>;
     /// The problem being solved.
     fn problem(&self) -> &ShootingProblem;
     /// Mutable access to the problem (MPC: `set_x0`, `circular_append`, `replace_node`).

@@ -50,7 +50,7 @@ fn box_fddp_from_a_feasible_zero_rollout_converges_within_10_iterations() {
         let us0 = pb.zero_controls();
         let xs0 = pb.rollout_vec(&us0).unwrap();
         let mut s = DdpSolver::new(kind, pb);
-        let status = s.solve(&xs0, &us0, 100, true, None).unwrap();
+        let status = s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100).feasible()).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?} after {} iterations", s.iterations());
         println!("{kind:?} from the feasible u = 0 rollout: {} iterations", s.iterations());
         assert!(s.iterations() <= 10, "{kind:?}: {} iterations", s.iterations());
@@ -67,12 +67,12 @@ fn box_solvers_from_a_cold_start_converge_within_10_iterations_to_the_same_optim
     let mut pb = anchor_case();
     let us0 = pb.zero_controls();
     let xs0 = pb.rollout_vec(&us0).unwrap();
-    reference.solve(&xs0, &us0, 100, true, None).unwrap();
+    reference.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100).feasible()).unwrap();
     for kind in [SolverKind::BoxFddp, SolverKind::BoxDdp] {
         let pb = anchor_case();
         let (xs0, us0) = random_guess(&pb, 9);
         let mut s = DdpSolver::new(kind, pb);
-        let status = s.solve(&xs0, &us0, 100, false, None).unwrap();
+        let status = s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100)).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?}");
         println!("{kind:?} from a cold random start: {} iterations", s.iterations());
         assert!(s.iterations() <= 10, "{kind:?}: {} iterations", s.iterations());
@@ -87,7 +87,7 @@ fn box_solvers_from_a_cold_start_converge_within_10_iterations_to_the_same_optim
 fn box_solution_matches_projected_gradient_reference() {
     let make = || boxed_lqr_problem(3, 2, 6, 5, 0.2);
     let mut s = DdpSolver::box_fddp(make());
-    assert!(s.solve(&[], &[], 50, false, None).unwrap().converged());
+    assert!(s.solve(SolveArgs::cold().max_iter(50)).unwrap().converged());
     let mut pb = make();
     let lim = 0.2;
     // Lipschitz bound of the gradient by power iteration on finite differences of the gradient.
@@ -148,7 +148,7 @@ fn a_guess_outside_the_box_is_projected_and_the_bounded_optimum_reached() {
                 .unwrap();
         let mut s = DdpSolver::new(kind, pb);
         let xs0 = vec![DVector::zeros(2); 4];
-        let status = s.solve(&xs0, &[], 50, true, None).unwrap();
+        let status = s.solve(SolveArgs::from_guess(&xs0, &[]).max_iter(50).feasible()).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?}");
         assert_eq!(s.us()[0][0], 0.5, "{kind:?}: the optimum is on the lower bound");
     }

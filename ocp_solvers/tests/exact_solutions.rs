@@ -49,12 +49,12 @@ fn ddp_and_fddp_return_the_kkt_solution_with_default_options() {
     for (nx, nu, t) in SIZES {
         for seed in 0..3 {
             let mut kkt = KktSolver::new(lqr_problem(nx, nu, t, seed));
-            kkt.solve(&[], &[], 1, false, None).unwrap();
+            kkt.solve(SolveArgs::cold().max_iter(1)).unwrap();
             let guess = random_guess(&lqr_problem(nx, nu, t, seed), 100 + seed);
             for kind in [SolverKind::Ddp, SolverKind::Fddp] {
                 for (name, (xs0, us0)) in [("cold", (vec![], vec![])), ("random guess", guess.clone())] {
                     let mut s = DdpSolver::new(kind, lqr_problem(nx, nu, t, seed));
-                    let status = s.solve(&xs0, &us0, 10, false, None).unwrap();
+                    let status = s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(10)).unwrap();
                     let what = format!("{kind:?} {nx}×{nu} T {t} seed {seed} from {name}");
                     assert_eq!(status, SolveStatus::Converged, "{what}");
                     let err = scaled_error(s.us(), kkt.us());
@@ -85,7 +85,7 @@ fn box_solvers_return_the_projected_optimum_from_feasible_and_cold_starts() {
             let xs0 = pb.rollout_vec(&us0).unwrap();
             for (name, xs0, us0, feasible) in [("the u = 0 rollout", xs0, us0, true), ("cold", vec![], vec![], false)] {
                 let mut s = DdpSolver::new(kind, boxed_lqr_problem(nx, nu, t, seed, limit));
-                let status = s.solve(&xs0, &us0, 100, feasible, None).unwrap();
+                let status = s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(100).is_feasible(feasible)).unwrap();
                 let what = format!("{kind:?} {nx}×{nu} T {t} from {name}");
                 assert_eq!(status, SolveStatus::Converged, "{what}");
                 let err = scaled_error(s.us(), &reference);

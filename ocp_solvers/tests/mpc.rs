@@ -21,7 +21,7 @@ fn unicycle_reaches_the_goal() {
             )
             .unwrap(),
         );
-        let status = s.solve(&[], &[], 100, false, None).unwrap();
+        let status = s.solve(SolveArgs::cold().max_iter(100)).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?}");
         let xt = s.xs().last().unwrap();
         assert!(xt.amax() < 0.1, "{kind:?}: final state {xt}");
@@ -31,7 +31,7 @@ fn unicycle_reaches_the_goal() {
 #[test]
 fn warm_started_mpc_cycles_converge_quickly() {
     let mut s = DdpSolver::fddp(lqr_problem(6, 3, 20, 21));
-    assert!(s.solve(&[], &[], 20, false, None).unwrap().converged());
+    assert!(s.solve(SolveArgs::cold().max_iter(20)).unwrap().converged());
     for cycle in 0..5 {
         // apply the first control, move x0, shift the horizon, warm-start with the shifted guess
         let x1 = s.xs()[1].clone();
@@ -42,7 +42,7 @@ fn warm_started_mpc_cycles_converge_quickly() {
         let m = s.problem().running_model(0).clone();
         s.problem_mut().circular_append(m).unwrap();
         s.problem_mut().set_x0(x1.as_slice()).unwrap();
-        let status = s.solve(&xs, &us, 10, false, None).unwrap();
+        let status = s.solve(SolveArgs::from_guess(&xs, &us).max_iter(10)).unwrap();
         assert!(status.converged(), "cycle {cycle}");
         assert!(s.iterations() <= 2, "cycle {cycle}: {} iterations", s.iterations());
     }
@@ -51,10 +51,10 @@ fn warm_started_mpc_cycles_converge_quickly() {
 #[test]
 fn replacing_a_node_by_one_with_a_different_nu_resizes_and_solves() {
     let mut s = DdpSolver::fddp(lqr_problem(4, 2, 8, 2));
-    assert!(s.solve(&[], &[], 10, false, None).unwrap().converged());
+    assert!(s.solve(SolveArgs::cold().max_iter(10)).unwrap().converged());
     let wide: Arc<dyn ActionModel> = Arc::new(LqrModel::random(4, 3, 99));
     s.problem_mut().replace_node(3, wide).unwrap();
-    assert!(s.solve(&[], &[], 10, false, None).unwrap().converged());
+    assert!(s.solve(SolveArgs::cold().max_iter(10)).unwrap().converged());
     assert_eq!(s.us()[3].len(), 3);
     assert_eq!(s.feedback_gains()[3].shape(), (3, 4));
 }
@@ -65,8 +65,8 @@ fn parallel_derivatives_give_bit_identical_iterates() {
     let mut seq = DdpSolver::fddp(lqr_problem(6, 3, 30, 4));
     let mut par = DdpSolver::fddp(lqr_problem(6, 3, 30, 4));
     par.problem_mut().set_threads(2).unwrap();
-    seq.solve(&xs0, &us0, 3, false, None).unwrap();
-    par.solve(&xs0, &us0, 3, false, None).unwrap();
+    seq.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(3)).unwrap();
+    par.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(3)).unwrap();
     for (a, b) in seq.us().iter().zip(par.us()) {
         assert!(a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
@@ -79,7 +79,7 @@ fn logger_and_verbose_callbacks_record_every_iteration() {
     s.add_callback(Box::new(SolverLog::default()));
     s.add_callback(Box::new(VerboseCallback::to_writer(Box::new(std::io::sink()))));
     let (xs0, us0) = random_guess(s.problem(), 2);
-    assert_eq!(s.solve(&xs0, &us0, 10, false, None).unwrap(), SolveStatus::Converged);
+    assert_eq!(s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(10)).unwrap(), SolveStatus::Converged);
     let cbs = s.take_callbacks();
     let log = cbs[0].as_any().downcast_ref::<SolverLog>().unwrap();
     // Crocoddyl's count: the confirming iteration is logged but not counted

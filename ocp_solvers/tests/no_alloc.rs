@@ -22,15 +22,15 @@ fn solve_does_not_allocate_after_the_first_call() {
     for (kind, pb) in cases {
         let (xs0, us0) = random_guess(&pb, 8);
         let mut s = DdpSolver::new(kind, pb);
-        let first = s.solve(&xs0, &us0, 20, false, None).unwrap();
+        let first = s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(20)).unwrap();
         assert!(first.converged(), "{kind:?}: {first:?}");
         let mut status = None;
-        let n = allocations_in(|| status = Some(s.solve(&xs0, &us0, 20, false, None).unwrap()));
+        let n = allocations_in(|| status = Some(s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(20)).unwrap()));
         assert!(status.unwrap().converged());
         assert_eq!(n, 0, "{kind:?} allocated {n} times inside solve");
         // a max-iterations run through the line search and regularisation paths too
         let n = allocations_in(|| {
-            s.solve(&xs0, &us0, 1, false, None).unwrap();
+            s.solve(SolveArgs::from_guess(&xs0, &us0).max_iter(1)).unwrap();
         });
         assert_eq!(n, 0, "{kind:?} allocated {n} times in a 1-iteration solve");
     }

@@ -108,7 +108,7 @@ fn expect(block: DataBlock, when: When, terminal: bool, feasible_start: bool, ex
         let (pb, on) = problem(block, when, terminal);
         let mut s = DdpSolver::new(kind, pb);
         let us0 = s.problem().zero_controls();
-        let status = s.solve(&[], &us0, 20, feasible_start, None).unwrap();
+        let status = s.solve(SolveArgs::from_guess(&[], &us0).max_iter(20).is_feasible(feasible_start)).unwrap();
         let what = format!("{kind:?}, {block} {when:?}, terminal {terminal}, feasible start {feasible_start}");
         assert_eq!(status, expected, "{what}");
         assert!(!status.converged(), "{what}");
@@ -116,7 +116,7 @@ fn expect(block: DataBlock, when: When, terminal: bool, feasible_start: bool, ex
             assert!(v.iter().all(|a| a.is_finite()), "{what}: the returned iterate is not finite");
         }
         on.store(false, Ordering::Relaxed);
-        let status = s.solve(&[], &[], 20, false, None).unwrap();
+        let status = s.solve(SolveArgs::cold().max_iter(20)).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{what}: the solver is not usable afterwards");
     }
 }
@@ -160,7 +160,7 @@ fn the_terminal_node_is_named() {
 fn the_kkt_reference_names_the_block_too() {
     let (pb, _) = problem(DataBlock::Fu, When::Always, false);
     let mut s = KktSolver::new(pb);
-    let status = s.solve(&[], &[], 3, false, None).unwrap();
+    let status = s.solve(SolveArgs::cold().max_iter(3)).unwrap();
     assert_eq!(status, at_node(POISONED_NODE, NonFiniteQuantity::Model(DataBlock::Fu)));
 }
 
@@ -175,16 +175,16 @@ fn a_guess_declared_feasible_must_be_a_rollout() {
         // xs[0] ≠ x0
         let mut moved = xs.clone();
         moved[0][0] += 1e-3;
-        let e = s.solve(&moved, &us, 10, true, None).unwrap_err();
+        let e = s.solve(SolveArgs::from_guess(&moved, &us).max_iter(10).feasible()).unwrap_err();
         assert!(e.to_string().contains("the gap x0 ⊖ xs[0] is 1.000e-3"), "{kind:?}: {e}");
         // a state in the middle that does not follow from the one before
         let mut broken = xs.clone();
         broken[5][1] += 0.5;
-        let e = s.solve(&broken, &us, 10, true, None).unwrap_err();
+        let e = s.solve(SolveArgs::from_guess(&broken, &us).max_iter(10).feasible()).unwrap_err();
         assert!(e.to_string().contains("f(xs[4], us[4]) ⊖ xs[5] is 5.000e-1"), "{kind:?}: {e}");
         // the true rollout is accepted, and the same inconsistent guess is fine when not declared
-        assert_eq!(s.solve(&xs, &us, 10, true, None).unwrap(), SolveStatus::Converged);
-        assert_eq!(s.solve(&broken, &us, 10, false, None).unwrap(), SolveStatus::Converged);
+        assert_eq!(s.solve(SolveArgs::from_guess(&xs, &us).max_iter(10).feasible()).unwrap(), SolveStatus::Converged);
+        assert_eq!(s.solve(SolveArgs::from_guess(&broken, &us).max_iter(10)).unwrap(), SolveStatus::Converged);
     }
 }
 

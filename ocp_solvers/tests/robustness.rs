@@ -60,13 +60,13 @@ fn problem(w: f64, nan_beyond: f64, x0: [f64; 2]) -> ShootingProblem {
 fn nan_derivatives_give_non_finite_status_and_the_solver_stays_usable() {
     for kind in [SolverKind::Ddp, SolverKind::Fddp, SolverKind::BoxFddp] {
         let mut s = DdpSolver::new(kind, problem(1.0, 5.0, [10.0, 0.0]));
-        let status = s.solve(&[], &[], 10, false, None).unwrap();
+        let status = s.solve(SolveArgs::cold().max_iter(10)).unwrap();
         assert!(matches!(status, SolveStatus::NonFinite { .. }), "{kind:?}: {status:?}");
         assert!(!status.converged());
         assert!(s.us().iter().all(|u| u.iter().all(|a| a.is_finite())));
         // same solver, good data: converges
         s.problem_mut().set_x0(&[1.0, -1.0]).unwrap();
-        let status = s.solve(&[], &[], 10, false, None).unwrap();
+        let status = s.solve(SolveArgs::cold().max_iter(10)).unwrap();
         assert_eq!(status, SolveStatus::Converged, "{kind:?}");
     }
 }
@@ -76,11 +76,11 @@ fn non_convex_control_cost_is_handled_by_local_shifts_without_panicking() {
     // ℓ = ½‖x‖² − ‖u‖²: Quu = −2 + V'xx is indefinite at the last node and the problem is
     // unbounded below, so no solve may report convergence.
     let mut s = DdpSolver::fddp(problem(-2.0, f64::INFINITY, [1.0, 1.0]));
-    let status = s.solve(&[], &[], 50, false, None).unwrap();
+    let status = s.solve(SolveArgs::cold().max_iter(50)).unwrap();
     assert!(matches!(status, SolveStatus::RegularizationLimit | SolveStatus::MaxIterations), "{status:?}");
     assert!(s.us().iter().all(|u| u.iter().all(|a| a.is_finite())));
     // the solver stays usable: solving again reports again, without panicking
-    let again = s.solve(&[], &[], 5, false, None).unwrap();
+    let again = s.solve(SolveArgs::cold().max_iter(5)).unwrap();
     assert!(!again.converged());
 }
 
@@ -95,7 +95,7 @@ fn locally_non_convex_but_bounded_cost_converges_through_local_shifts() {
     });
     let mut s =
         DdpSolver::fddp(ShootingProblem::new(DVector::from_vec(vec![0.5, -0.3]), vec![m.clone(); 10], m).unwrap());
-    let status = s.solve(&[], &[], 100, false, None).unwrap();
+    let status = s.solve(SolveArgs::cold().max_iter(100)).unwrap();
     assert_eq!(status, SolveStatus::Converged, "after {} iterations", s.iterations());
     let mut d = s.problem().running_model(0).create_data();
     let (x, u) = (s.xs()[0].clone(), s.us()[0].clone());
@@ -107,22 +107,22 @@ fn locally_non_convex_but_bounded_cost_converges_through_local_shifts() {
 #[test]
 fn malformed_warm_starts_are_typed_errors() {
     let mut s = DdpSolver::fddp(problem(1.0, f64::INFINITY, [1.0, 1.0]));
-    let e = s.solve(&[DVector::zeros(2)], &[], 5, false, None).unwrap_err();
+    let e = s.solve(SolveArgs::from_guess(&[DVector::zeros(2)], &[]).max_iter(5)).unwrap_err();
     assert_eq!(e.to_string(), "the initial guess xs holds 1 states, expected 11");
     let mut us = vec![DVector::zeros(2); 10];
     us[3] = DVector::zeros(3);
-    let e = s.solve(&[], &us, 5, false, None).unwrap_err();
+    let e = s.solve(SolveArgs::from_guess(&[], &us).max_iter(5)).unwrap_err();
     assert_eq!(e.to_string(), "u at running node 3 has size 3, expected 2");
     us[3] = DVector::from_vec(vec![0.0, f64::NAN]);
-    let e = s.solve(&[], &us, 5, false, None).unwrap_err();
+    let e = s.solve(SolveArgs::from_guess(&[], &us).max_iter(5)).unwrap_err();
     assert_eq!(e.to_string(), "u at running node 3 is not finite (entry 1 = NaN)");
-    let e = s.solve(&[], &[], 5, false, Some(f64::NAN)).unwrap_err();
+    let e = s.solve(SolveArgs::cold().max_iter(5).init_reg(f64::NAN)).unwrap_err();
     assert!(e.to_string().contains("init_reg"));
-    assert!(s.solve(&[], &[], 10, false, None).unwrap().converged());
+    assert!(s.solve(SolveArgs::cold().max_iter(10)).unwrap().converged());
 }
 
 #[test]
 fn zero_iterations_reports_max_iterations() {
     let mut s = DdpSolver::ddp(problem(1.0, f64::INFINITY, [1.0, 1.0]));
-    assert_eq!(s.solve(&[], &[], 0, false, None).unwrap(), SolveStatus::MaxIterations);
+    assert_eq!(s.solve(SolveArgs::cold().max_iter(0)).unwrap(), SolveStatus::MaxIterations);
 }

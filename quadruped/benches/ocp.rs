@@ -2,7 +2,7 @@
 //! an MPC-cycle warm start. `cargo bench -p quadruped --bench ocp -- --noplot`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ocp_solvers::Solver;
+use ocp_solvers::{SolveArgs, Solver};
 use quadruped::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
 use quadruped::planning::BaseVelocity;
 use std::hint::black_box;
@@ -18,7 +18,7 @@ fn table_one(c: &mut Criterion) {
         mpc.prepare(&next.input()).expect("prepares");
         let (solver, xs, us) = mpc.prepared().expect("prepared");
         c.bench_function(&format!("ddp_iteration/{}", kind.name()), |b| {
-            b.iter(|| black_box(solver.solve(xs, us, 1, false, None).expect("solves")))
+            b.iter(|| black_box(solver.solve(SolveArgs::from_guess(xs, us).max_iter(1)).expect("solves")))
         });
     }
 }

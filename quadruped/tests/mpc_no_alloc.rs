@@ -2,7 +2,7 @@
 //! the persistent horizon, updating every node, and solving — allocates nothing.
 
 use ocp_core::alloc_count::allocations_in;
-use ocp_solvers::Solver;
+use ocp_solvers::{SolveArgs, Solver};
 use quadruped::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
 use quadruped::planning::{BaseVelocity, Gait};
 
@@ -26,7 +26,7 @@ fn an_mpc_cycle_allocates_nothing_after_warm_up() {
             let n = allocations_in(|| {
                 mpc.prepare(&input).unwrap();
                 let (solver, xs, us) = mpc.prepared().unwrap();
-                solver.solve(xs, us, iterations, false, None).unwrap();
+                solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations)).unwrap();
             });
             if cycle == 0 {
                 assert!(n > 0, "the first cycle builds the problem: the counter must see it");

@@ -9,6 +9,7 @@ mod workspace;
 use crate::callback::{Callback, IterationInfo};
 use crate::finite;
 use crate::options::SolverOptions;
+use crate::solve_args::SolveArgs;
 use crate::solver::{NonFiniteQuantity, SolveStatus, Solver};
 use backward::{BackwardFailure, Improvement};
 use ocp_core::{DMatrix, DVector, OcpError, Result, ShootingProblem};
@@ -294,14 +295,8 @@ impl DdpSolver {
 }
 
 impl Solver for DdpSolver {
-    fn solve(
-        &mut self,
-        init_xs: &[DVector<f64>],
-        init_us: &[DVector<f64>],
-        max_iter: usize,
-        is_feasible: bool,
-        init_reg: Option<f64>,
-    ) -> Result<SolveStatus> {
+    fn solve(&mut self, args: SolveArgs<'_>) -> Result<SolveStatus> {
+        let SolveArgs { xs: init_xs, us: init_us, max_iter, is_feasible, init_reg } = args;
         if let Some(r) = init_reg {
             if !(r.is_finite() && r >= 0.0) {
                 return Err(OcpError::InvalidArgument(format!("init_reg must be finite and ≥ 0, got {r}")));

@@ -10,7 +10,7 @@ use crate::centroidal::{
 };
 use crate::planning::Gait;
 use ocp_core::{DVector, HoldNode, Location, Node, OcpError, ParameterUpdateNode, RecedingHorizon, ShootingProblem};
-use ocp_solvers::{DdpSolver, SolveStatus, Solver, SolverKind};
+use ocp_solvers::{DdpSolver, SolveArgs, SolveStatus, Solver, SolverKind};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -381,7 +381,7 @@ impl Mpc {
         let shifted = self.prepare(input)?;
         let iterations = self.settings.iterations;
         let (solver, xs, us) = self.prepared().expect("prepared above");
-        let status = solver.solve(xs, us, iterations, false, None)?;
+        let status = solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations))?;
         let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
         let mut out = self.output(input, status, solve_ms);
         out.shifted = shifted;

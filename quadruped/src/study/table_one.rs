@@ -2,7 +2,7 @@
 
 use crate::mpc::{Mpc, MpcSettings, OcpKind, Scenario};
 use crate::planning::BaseVelocity;
-use ocp_solvers::Solver;
+use ocp_solvers::{SolveArgs, Solver};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -42,11 +42,11 @@ pub fn bench_ocp(kind: OcpKind, trials: usize) -> Result<BenchRow, Box<dyn std::
     mpc.prepare(&next.input())?;
     let (solver, xs, us) = mpc.prepared().ok_or("bench: the MPC did not prepare the timed cycle")?;
     let solver_name = if kind == OcpKind::DtOptim { "box-fddp" } else { "fddp" };
-    solver.solve(xs, us, 1, false, None)?;
+    solver.solve(SolveArgs::from_guess(xs, us).max_iter(1))?;
     let mut times = Vec::with_capacity(trials);
     for _ in 0..trials {
         let t = Instant::now();
-        std::hint::black_box(solver.solve(xs, us, 1, false, None)?);
+        std::hint::black_box(solver.solve(SolveArgs::from_guess(xs, us).max_iter(1))?);
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let mean = times.iter().sum::<f64>() / trials.max(1) as f64;
