@@ -7,6 +7,7 @@
 //! |---|---|
 //! | state manifolds (`⊕`, `⊖` and their Jacobians) | [`StateManifold`], [`VectorState`], [`ProductState`] |
 //! | discrete action models and their data | [`ActionModel`], [`ActionData`], [`ControlBounds`] |
+//! | the derivatives of a cost `ℓ(x, u)` (gradient and Hessian blocks) | [`CostDerivatives`] |
 //! | the shooting problem, its nodes updated in place | [`ShootingProblem`], [`Node`], [`downcast::AsAnyMut`] |
 //! | a horizon moved in place from one solve to the next (MPC) | [`RecedingHorizon`], [`HorizonNode`] |
 //! | static parameters in the state | [`ParametricActionModel`], [`HoldNode`], [`ParameterUpdateNode`] |
@@ -23,6 +24,7 @@
 pub mod action;
 pub mod alloc_count;
 pub mod check;
+pub mod cost_derivatives;
 #[doc(hidden)]
 pub mod doc_support;
 pub mod downcast;
@@ -36,6 +38,7 @@ pub mod state;
 
 pub use action::{check_point, workspace, ActionData, ActionModel, ControlBounds, DataBlock, DataShape};
 pub use check::{check_action_model, check_state, check_terminal_model, BlockReport, CheckOptions, CheckReport};
+pub use cost_derivatives::CostDerivatives;
 pub use error::{Location, OcpError, Result};
 pub use linalg::{Argument, AssignOp, DMatrix, DVector};
 pub use parametric::{

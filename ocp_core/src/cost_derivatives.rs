@@ -1,0 +1,74 @@
+//! The derivatives of a cost `ℓ(x, u)`: the five blocks of its quadratic model.
+
+use crate::linalg::{DMatrix, DVector};
+
+/// The gradient and Hessian blocks of a cost `ℓ(x, u)` at one point, in tangent coordinates of the
+/// state (size `ndx`) and in the controls (size `nu`):
+///
+/// `ℓ(x ⊕ δx, u + δu) ≈ ℓ + Lxᵀδx + Luᵀδu + ½δxᵀLxx δx + δxᵀLxu δu + ½δuᵀLuu δu`.
+///
+/// Every data with a cost holds one as its field `l` ([`crate::ActionData`],
+/// [`crate::ParametricData`], the differential datas of `ocp_models`), and the costs of
+/// `ocp_models` accumulate into one. Allocated once ([`Self::zeros`]); nothing here allocates
+/// afterwards.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CostDerivatives {
+    /// `Lx = ∂ℓ/∂x`, size `ndx`.
+    pub lx: DVector<f64>,
+    /// `Lu = ∂ℓ/∂u`, size `nu`.
+    pub lu: DVector<f64>,
+    /// `Lxx = ∂²ℓ/∂x²`, `ndx × ndx`.
+    pub lxx: DMatrix<f64>,
+    /// `Lxu = ∂²ℓ/∂x∂u`, `ndx × nu`.
+    pub lxu: DMatrix<f64>,
+    /// `Luu = ∂²ℓ/∂u²`, `nu × nu`.
+    pub luu: DMatrix<f64>,
+}
+
+impl CostDerivatives {
+    /// Zero blocks for `ndx` state tangent directions and `nu` controls.
+    pub fn zeros(ndx: usize, nu: usize) -> Self {
+        Self {
+            lx: DVector::zeros(ndx),
+            lu: DVector::zeros(nu),
+            lxx: DMatrix::zeros(ndx, ndx),
+            lxu: DMatrix::zeros(ndx, nu),
+            luu: DMatrix::zeros(nu, nu),
+        }
+    }
+    /// Sets every block to zero (before accumulating several cost terms).
+    pub fn set_zero(&mut self) {
+        self.lx.fill(0.0);
+        self.lu.fill(0.0);
+        self.lxx.fill(0.0);
+        self.lxu.fill(0.0);
+        self.luu.fill(0.0);
+    }
+    /// Number of state tangent directions (the size of `Lx`).
+    pub fn ndx(&self) -> usize {
+        self.lx.len()
+    }
+    /// Number of controls (the size of `Lu`).
+    pub fn nu(&self) -> usize {
+        self.lu.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zeros_has_the_block_shapes_and_set_zero_clears_them() {
+        let mut l = CostDerivatives::zeros(3, 2);
+        assert_eq!((l.ndx(), l.nu()), (3, 2));
+        assert_eq!((l.lxx.shape(), l.lxu.shape(), l.luu.shape()), ((3, 3), (3, 2), (2, 2)));
+        l.lx[1] = 1.0;
+        l.lu[0] = 2.0;
+        l.lxx[(2, 0)] = 3.0;
+        l.lxu[(1, 1)] = 4.0;
+        l.luu[(0, 1)] = 5.0;
+        l.set_zero();
+        assert_eq!(l, CostDerivatives::zeros(3, 2));
+    }
+}
