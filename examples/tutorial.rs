@@ -65,8 +65,8 @@ impl ActionModel for Cart {
         d.fx[(0, 1)] = self.dt;
         d.fx[(1, 1)] = 1.0 - self.dt * self.drag / self.mass;
         d.fu[(1, 0)] = self.dt / self.mass;
-        d.lxx[(0, 0)] = self.q;
-        d.luu[(0, 0)] = self.r;
+        d.l.lxx[(0, 0)] = self.q;
+        d.l.luu[(0, 0)] = self.r;
         d
     }
     fn calc(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
@@ -77,8 +77,8 @@ impl ActionModel for Cart {
         d.cost = 0.5 * self.q * (x[0] - self.target).powi(2) + 0.5 * self.r * u[0] * u[0];
     }
     fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
-        d.lx[0] = self.q * (x[0] - self.target);
-        d.lu[0] = self.r * u[0];
+        d.l.lx[0] = self.q * (x[0] - self.target);
+        d.l.lu[0] = self.r * u[0];
     }
 }
 
@@ -154,13 +154,13 @@ impl ParametricActionModel for CartToTarget {
         d.fx[(0, 1)] = c.dt;
         d.fx[(1, 1)] = 1.0 - c.dt * c.drag / c.mass;
         d.fu[(1, 0)] = c.dt / c.mass;
-        d.lx[0] = c.q * (x[0] - p[0]);
+        d.l.lx[0] = c.q * (x[0] - p[0]);
         d.lp[0] = -c.q * (x[0] - p[0]);
-        d.lu[0] = c.r * u[0];
-        d.lxx[(0, 0)] = c.q;
+        d.l.lu[0] = c.r * u[0];
+        d.l.lxx[(0, 0)] = c.q;
         d.lxp[(0, 0)] = -c.q;
         d.lpp[(0, 0)] = c.q;
-        d.luu[(0, 0)] = c.r;
+        d.l.luu[(0, 0)] = c.r;
     }
 }
 

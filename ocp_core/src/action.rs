@@ -1,5 +1,6 @@
 //! Discrete action models `x⁺ = f(x, u)`, `ℓ(x, u)` and their data (the model/data split).
 
+use crate::cost_derivatives::CostDerivatives;
 use crate::downcast::AsAnyMut;
 use crate::error::{check_finite, check_len, Location, OcpError, Result};
 use crate::linalg::{DMatrix, DVector};
@@ -10,8 +11,8 @@ use std::sync::Arc;
 /// Every numerical buffer of one node, allocated once by [`ActionModel::create_data`].
 ///
 /// After `calc`: `cost = ℓ(x, u)` and `xnext = f(x, u)`. After `calc_diff`: the linearisation
-/// `δx⁺ ≈ Fx·δx + Fu·δu` (tangent spaces) and the quadratic model of the cost,
-/// `ℓ(x ⊕ δx, u + δu) ≈ ℓ + Lxᵀδx + Luᵀδu + ½δxᵀLxx δx + δxᵀLxu δu + ½δuᵀLuu δu`.
+/// `δx⁺ ≈ Fx·δx + Fu·δu` (tangent spaces) and the quadratic model of the cost in `l`
+/// (see [`CostDerivatives`]).
 #[derive(Debug)]
 pub struct ActionData {
     /// `ℓ(x, u)`.
@@ -22,16 +23,8 @@ pub struct ActionData {
     pub fx: DMatrix<f64>,
     /// `∂f/∂u`, `ndx × nu`.
     pub fu: DMatrix<f64>,
-    /// `∂ℓ/∂x`, size `ndx`.
-    pub lx: DVector<f64>,
-    /// `∂ℓ/∂u`, size `nu`.
-    pub lu: DVector<f64>,
-    /// `∂²ℓ/∂x²`, `ndx × ndx`.
-    pub lxx: DMatrix<f64>,
-    /// `∂²ℓ/∂x∂u`, `ndx × nu`.
-    pub lxu: DMatrix<f64>,
-    /// `∂²ℓ/∂u²`, `nu × nu`.
-    pub luu: DMatrix<f64>,
+    /// The derivatives of `ℓ`: `Lx`, `Lu`, `Lxx`, `Lxu`, `Luu`.
+    pub l: CostDerivatives,
     /// Model-specific workspace (sub-model datas, cached intermediate values); see
     /// [`workspace`].
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
@@ -66,11 +59,7 @@ impl ActionData {
             xnext: DVector::zeros(nx),
             fx: DMatrix::zeros(ndx, ndx),
             fu: DMatrix::zeros(ndx, nu),
-            lx: DVector::zeros(ndx),
-            lu: DVector::zeros(nu),
-            lxx: DMatrix::zeros(ndx, ndx),
-            lxu: DMatrix::zeros(ndx, nu),
-            luu: DMatrix::zeros(nu, nu),
+            l: CostDerivatives::zeros(ndx, nu),
             workspace: None,
         }
     }
@@ -85,7 +74,7 @@ impl ActionData {
     }
     /// Number of controls these buffers were sized for.
     pub fn nu(&self) -> usize {
-        self.lu.len()
+        self.l.nu()
     }
     /// The first block among `xnext`, `Fx` … `Luu` and the cost holding a NaN or an infinity.
     pub fn first_non_finite(&self) -> Option<DataBlock> {
@@ -102,28 +91,23 @@ impl ActionData {
             DataBlock::Xnext => self.xnext.as_slice(),
             DataBlock::Fx => self.fx.as_slice(),
             DataBlock::Fu => self.fu.as_slice(),
-            DataBlock::Lx => self.lx.as_slice(),
-            DataBlock::Lu => self.lu.as_slice(),
-            DataBlock::Lxx => self.lxx.as_slice(),
-            DataBlock::Lxu => self.lxu.as_slice(),
-            DataBlock::Luu => self.luu.as_slice(),
+            DataBlock::Lx => self.l.lx.as_slice(),
+            DataBlock::Lu => self.l.lu.as_slice(),
+            DataBlock::Lxx => self.l.lxx.as_slice(),
+            DataBlock::Lxu => self.l.lxu.as_slice(),
+            DataBlock::Luu => self.l.luu.as_slice(),
         }
     }
     /// Checks that every buffer has the shape a model of sizes `shape` needs; the error names the
     /// block, the model and `location`.
     pub fn check_shape(&self, shape: DataShape, model: &str, location: Location) -> Result<()> {
         let DataShape { nx, ndx, nu } = shape;
-        let shapes: [(DataBlock, Shape2, Shape2); 8] = [
+        let shapes: [(DataBlock, Shape2, Shape2); 3] = [
             (DataBlock::Xnext, (nx, 1), self.xnext.shape()),
             (DataBlock::Fx, (ndx, ndx), self.fx.shape()),
             (DataBlock::Fu, (ndx, nu), self.fu.shape()),
-            (DataBlock::Lx, (ndx, 1), self.lx.shape()),
-            (DataBlock::Lu, (nu, 1), self.lu.shape()),
-            (DataBlock::Lxx, (ndx, ndx), self.lxx.shape()),
-            (DataBlock::Lxu, (ndx, nu), self.lxu.shape()),
-            (DataBlock::Luu, (nu, nu), self.luu.shape()),
         ];
-        for (block, expected, found) in shapes {
+        for (block, expected, found) in shapes.into_iter().chain(self.l.shapes(ndx, nu)) {
             if expected != found {
                 return Err(OcpError::DataShape { model: model.to_string(), location, block, expected, found });
             }

@@ -1,5 +1,6 @@
 //! The derivatives of a cost `ℓ(x, u)`: the five blocks of its quadratic model.
 
+use crate::action::{DataBlock, Shape2};
 use crate::linalg::{DMatrix, DVector};
 
 /// The gradient and Hessian blocks of a cost `ℓ(x, u)` at one point, in tangent coordinates of the
@@ -52,6 +53,16 @@ impl CostDerivatives {
     pub fn nu(&self) -> usize {
         self.lu.len()
     }
+    /// Each block with the shape it needs for `ndx`, `nu` and the shape it has.
+    pub(crate) fn shapes(&self, ndx: usize, nu: usize) -> [(DataBlock, Shape2, Shape2); 5] {
+        [
+            (DataBlock::Lx, (ndx, 1), self.lx.shape()),
+            (DataBlock::Lu, (nu, 1), self.lu.shape()),
+            (DataBlock::Lxx, (ndx, ndx), self.lxx.shape()),
+            (DataBlock::Lxu, (ndx, nu), self.lxu.shape()),
+            (DataBlock::Luu, (nu, nu), self.luu.shape()),
+        ]
+    }
 }
 
 #[cfg(test)]
@@ -62,7 +73,7 @@ mod tests {
     fn zeros_has_the_block_shapes_and_set_zero_clears_them() {
         let mut l = CostDerivatives::zeros(3, 2);
         assert_eq!((l.ndx(), l.nu()), (3, 2));
-        assert_eq!((l.lxx.shape(), l.lxu.shape(), l.luu.shape()), ((3, 3), (3, 2), (2, 2)));
+        assert!(l.shapes(3, 2).iter().all(|(_, want, found)| want == found));
         l.lx[1] = 1.0;
         l.lu[0] = 2.0;
         l.lxx[(2, 0)] = 3.0;

@@ -41,11 +41,11 @@ impl ActionModel for ExampleModel {
         d.fx[(0, 1)] = self.dt;
         d.fx[(1, 1)] = 1.0 - 0.1 * self.dt;
         d.fu[(1, 0)] = self.dt;
-        d.lx[0] = x[0];
-        d.lx[1] = x[1];
-        d.lu[0] = u[0];
-        d.lxx.fill_with_identity();
-        d.luu[(0, 0)] = 1.0;
+        d.l.lx[0] = x[0];
+        d.l.lx[1] = x[1];
+        d.l.lu[0] = u[0];
+        d.l.lxx.fill_with_identity();
+        d.l.luu[(0, 0)] = 1.0;
     }
 }
 
@@ -92,15 +92,15 @@ impl ParametricActionModel for ExampleParametricModel {
         d.fx[(1, 1)] = 1.0 - 0.1 * self.dt;
         d.fp[(1, 0)] = self.dt * u0;
         d.fu[(1, 0)] = self.dt * p;
-        d.lx[0] = x[0] + 0.1 * p * u0;
-        d.lx[1] = x[1];
+        d.l.lx[0] = x[0] + 0.1 * p * u0;
+        d.l.lx[1] = x[1];
         d.lp[0] = p - 1.0 + 0.1 * x[0] * u0;
-        d.lu[0] = u0 + 0.1 * p * x[0];
-        d.lxx.fill_with_identity();
+        d.l.lu[0] = u0 + 0.1 * p * x[0];
+        d.l.lxx.fill_with_identity();
         d.lxp[(0, 0)] = 0.1 * u0;
-        d.lxu[(0, 0)] = 0.1 * p;
+        d.l.lxu[(0, 0)] = 0.1 * p;
         d.lpp[(0, 0)] = 1.0;
         d.lpu[(0, 0)] = 0.1 * x[0];
-        d.luu[(0, 0)] = 1.0;
+        d.l.luu[(0, 0)] = 1.0;
     }
 }

@@ -96,7 +96,7 @@ impl ActionModel for PlainOnAugmented {
         let mut d = ActionData::for_model(self);
         d.fx.fill_with_identity();
         d.fu.view_mut((0, 0), (3, 3)).fill_with_identity();
-        d.luu.fill_with_identity();
+        d.l.luu.fill_with_identity();
         d
     }
     fn calc(&self, d: &mut ActionData, y: &[f64], u: &[f64]) {
@@ -107,7 +107,7 @@ impl ActionModel for PlainOnAugmented {
         d.cost = 0.5 * u.iter().map(|a| a * a).sum::<f64>();
     }
     fn calc_diff(&self, d: &mut ActionData, _y: &[f64], u: &[f64]) {
-        d.lu.copy_from_slice(u);
+        d.l.lu.copy_from_slice(u);
     }
 }
 
@@ -246,13 +246,13 @@ impl ParametricActionModel for NoParamToy {
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], _p: &[f64], u: &[f64]) {
         d.fx[(1, 0)] = -0.2 * x[0];
-        d.lx[0] = x[0] + u[0];
-        d.lx[1] = 3.0 * x[1];
-        d.lu[0] = u[0] + x[0];
-        d.lxx[(0, 0)] = 1.0;
-        d.lxx[(1, 1)] = 3.0;
-        d.lxu[(0, 0)] = 1.0;
-        d.luu[(0, 0)] = 1.0;
+        d.l.lx[0] = x[0] + u[0];
+        d.l.lx[1] = 3.0 * x[1];
+        d.l.lu[0] = u[0] + x[0];
+        d.l.lxx[(0, 0)] = 1.0;
+        d.l.lxx[(1, 1)] = 3.0;
+        d.l.lxu[(0, 0)] = 1.0;
+        d.l.luu[(0, 0)] = 1.0;
     }
 }
 
@@ -270,6 +270,6 @@ fn a_parameter_free_hold_node_keeps_the_models_constant_blocks_across_calls() {
         hold.calc_diff(&mut d, &y, &u);
         assert_eq!((d.fx[(0, 0)], d.fx[(0, 1)], d.fx[(1, 1)], d.fu[(1, 0)]), (1.0, 0.1, 1.0, 0.1));
         assert_eq!(d.fx[(1, 0)], -0.2 * y[0]);
-        assert_eq!(d.lu[0], u[0] + y[0]);
+        assert_eq!(d.l.lu[0], u[0] + y[0]);
     }
 }

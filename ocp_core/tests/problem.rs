@@ -33,15 +33,16 @@ fn parallel_calc_diff_is_bit_identical_to_sequential() {
     par.calc_diff(&xs, &us).unwrap();
     for k in 0..seq.horizon() {
         let (a, b) = (seq.running_data(k), par.running_data(k));
-        for (p, q) in [(&a.fx, &b.fx), (&a.fu, &b.fu), (&a.lxx, &b.lxx), (&a.lxu, &b.lxu), (&a.luu, &b.luu)] {
+        for (p, q) in [(&a.fx, &b.fx), (&a.fu, &b.fu), (&a.l.lxx, &b.l.lxx), (&a.l.lxu, &b.l.lxu), (&a.l.luu, &b.l.luu)]
+        {
             assert!(p.iter().zip(q.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
         }
-        for (p, q) in [(&a.lx, &b.lx), (&a.lu, &b.lu), (&a.xnext, &b.xnext)] {
+        for (p, q) in [(&a.l.lx, &b.l.lx), (&a.l.lu, &b.l.lu), (&a.xnext, &b.xnext)] {
             assert!(p.iter().zip(q.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
         }
         assert_eq!(a.cost.to_bits(), b.cost.to_bits());
     }
-    assert_eq!(seq.terminal_data().lx, par.terminal_data().lx);
+    assert_eq!(seq.terminal_data().l.lx, par.terminal_data().l.lx);
 }
 
 #[test]

@@ -57,7 +57,7 @@ impl ActionModel for Poisoned {
     fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
         self.inner.calc_diff(d, x, u);
         if !self.in_calc {
-            d.lxu[(1, 0)] = self.value;
+            d.l.lxu[(1, 0)] = self.value;
         }
     }
 }
@@ -192,10 +192,10 @@ fn ocp_models_free_integrator() -> impl ActionModel {
         fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
             d.fx[(0, 0)] = 1.0;
             d.fu[(0, 0)] = 1.0;
-            d.lx[0] = x[0];
-            d.lu[0] = u[0];
-            d.lxx[(0, 0)] = 1.0;
-            d.luu[(0, 0)] = 1.0;
+            d.l.lx[0] = x[0];
+            d.l.lu[0] = u[0];
+            d.l.lxx[(0, 0)] = 1.0;
+            d.l.luu[(0, 0)] = 1.0;
         }
     }
     Good(Arc::new(VectorState::new(1)))

@@ -31,9 +31,9 @@ impl ActionModel for HandWritten {
         d.fx.fill_with_identity();
         d.fu[(2, 1)] = self.dt;
         for i in 0..3 {
-            d.lxx[(i, i)] = 100.0;
+            d.l.lxx[(i, i)] = 100.0;
         }
-        d.luu.fill_with_identity();
+        d.l.luu.fill_with_identity();
         d
     }
     fn calc(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
@@ -50,10 +50,10 @@ impl ActionModel for HandWritten {
         d.fu[(0, 0)] = c * self.dt;
         d.fu[(1, 0)] = s * self.dt;
         for i in 0..3 {
-            d.lx[i] = 100.0 * x[i];
+            d.l.lx[i] = 100.0 * x[i];
         }
-        d.lu[0] = u[0];
-        d.lu[1] = u[1];
+        d.l.lu[0] = u[0];
+        d.l.lu[1] = u[1];
     }
     fn calc_terminal(&self, d: &mut ActionData, x: &[f64]) {
         d.xnext.as_mut_slice().copy_from_slice(x);
@@ -61,7 +61,7 @@ impl ActionModel for HandWritten {
     }
     fn calc_diff_terminal(&self, d: &mut ActionData, x: &[f64]) {
         for i in 0..3 {
-            d.lx[i] = 100.0 * x[i];
+            d.l.lx[i] = 100.0 * x[i];
         }
     }
 }
@@ -93,10 +93,11 @@ fn benches(c: &mut Criterion) {
     horizon(&hand, &mut dh, &pts);
     for (a, b) in dc.iter().zip(&dh) {
         assert!((a.cost - b.cost).abs() <= 1e-12 * (1.0 + b.cost.abs()), "cost");
-        for (x, y) in [(&a.lx, &b.lx), (&a.lu, &b.lu), (&a.xnext, &b.xnext)] {
+        for (x, y) in [(&a.l.lx, &b.l.lx), (&a.l.lu, &b.l.lu), (&a.xnext, &b.xnext)] {
             assert!((x - y).amax() <= 1e-12, "gradients or xnext differ");
         }
-        for (x, y) in [(&a.lxx, &b.lxx), (&a.lxu, &b.lxu), (&a.luu, &b.luu), (&a.fx, &b.fx), (&a.fu, &b.fu)] {
+        for (x, y) in [(&a.l.lxx, &b.l.lxx), (&a.l.lxu, &b.l.lxu), (&a.l.luu, &b.l.luu), (&a.fx, &b.fx), (&a.fu, &b.fu)]
+        {
             assert!((x - y).amax() <= 1e-12, "Hessians or Jacobians differ");
         }
     }

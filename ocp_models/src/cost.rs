@@ -44,7 +44,8 @@ impl<'a> CostDerivatives<'a> {
     /// Splits an action data into its cost-derivative blocks and its workspace, so a model can
     /// evaluate costs kept in its workspace straight into its own blocks.
     pub fn split_action(data: &'a mut ActionData) -> (Self, &'a mut Option<Box<dyn Any + Send + Sync>>) {
-        let d = Self { lx: &mut data.lx, lu: &mut data.lu, lxx: &mut data.lxx, lxu: &mut data.lxu, luu: &mut data.luu };
+        let l = &mut data.l;
+        let d = Self { lx: &mut l.lx, lu: &mut l.lu, lxx: &mut l.lxx, lxu: &mut l.lxu, luu: &mut l.luu };
         (d, &mut data.workspace)
     }
     /// Sets every block to zero.

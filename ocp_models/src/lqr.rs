@@ -314,12 +314,12 @@ impl LqrModel {
         let (nx, nz) = (self.nx(), self.h.nrows());
         let h = self.h.as_slice();
         let (qv, rv) = (self.qvec.as_slice(), self.rvec.as_slice());
-        let lx = data.lx.as_mut_slice();
+        let lx = data.l.lx.as_mut_slice();
         let Some(u) = u else {
             mat_vec::<L>(h, nz, 0, (0, x), None, qv, lx);
             return 0.5 * (dot::<L>(lx, x) + dot::<L>(qv, x));
         };
-        let lu = data.lu.as_mut_slice();
+        let lu = data.l.lu.as_mut_slice();
         // [Lx; Lu] = [q; r] + [[Q N]; [Nᵀ R]]·[x; u], without the N blocks when N = 0
         let (nu_x, x_nu) = if self.has_n { (Some((nx, u)), Some((0, x))) } else { (None, None) };
         mat_vec::<L>(h, nz, 0, (0, x), nu_x, qv, lx);
@@ -378,9 +378,9 @@ impl ActionModel for LqrModel {
         let mut d = ActionData::for_model(self);
         d.fx.copy_from(&self.a);
         d.fu.copy_from(&self.b);
-        d.lxx.copy_from(&self.q);
-        d.lxu.copy_from(&self.n);
-        d.luu.copy_from(&self.r);
+        d.l.lxx.copy_from(&self.q);
+        d.l.lxu.copy_from(&self.n);
+        d.l.luu.copy_from(&self.r);
         d
     }
     /// `x⁺ = A x + B u + f` and `ℓ(x, u)`; also leaves `Lx`, `Lu` in the data.

@@ -108,9 +108,9 @@ impl NumDiffActionModel {
             let cm = self.cost_at(ws, x, u, [(k, -h), (0, 0.0)]);
             let g = (cp - cm) / (2.0 * h);
             if k < ndx {
-                data.lx[k] = g;
+                data.l.lx[k] = g;
             } else {
-                data.lu[k - ndx] = g;
+                data.l.lu[k - ndx] = g;
             }
             if u.is_some() {
                 state.diff(ws.d0.xnext.as_slice(), ws.dp.xnext.as_slice(), &mut ws.tm);
@@ -139,9 +139,9 @@ impl NumDiffActionModel {
                 let mp = self.cost_at(ws, x, u, [(i, -hi), (j, hj)]);
                 let mm = self.cost_at(ws, x, u, [(i, -hi), (j, -hj)]);
                 let hij = (pp - pm - mp + mm) / (4.0 * hi * hj);
-                set_hessian([&mut data.lxx, &mut data.lxu, &mut data.luu], ndx, i, j, hij);
+                set_hessian([&mut data.l.lxx, &mut data.l.lxu, &mut data.l.luu], ndx, i, j, hij);
             }
-            set_hessian([&mut data.lxx, &mut data.lxu, &mut data.luu], ndx, i, i, hii);
+            set_hessian([&mut data.l.lxx, &mut data.l.lxu, &mut data.l.luu], ndx, i, i, hii);
         }
     }
 }

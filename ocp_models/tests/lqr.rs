@@ -41,13 +41,13 @@ fn lqr_values_match_the_formulas() {
         assert!((d.cost - cost).abs() < 1e-12 * (1.0 + cost.abs()));
         let lx = m.q() * &x + m.n() * &u + m.q_vec();
         let lu = m.r() * &u + m.n().transpose() * &x + m.r_vec();
-        assert!(max_diff(d.lx.as_slice(), lx.as_slice()) < 1e-12);
-        assert!(max_diff(d.lu.as_slice(), lu.as_slice()) < 1e-12);
+        assert!(max_diff(d.l.lx.as_slice(), lx.as_slice()) < 1e-12);
+        assert!(max_diff(d.l.lu.as_slice(), lu.as_slice()) < 1e-12);
         assert_eq!(&d.fx, m.a());
         assert_eq!(&d.fu, m.b());
-        assert_eq!(&d.lxx, m.q());
-        assert_eq!(&d.lxu, m.n());
-        assert_eq!(&d.luu, m.r());
+        assert_eq!(&d.l.lxx, m.q());
+        assert_eq!(&d.l.lxu, m.n());
+        assert_eq!(&d.l.luu, m.r());
         // Terminal: ½xᵀQx + qᵀx, x⁺ = x.
         let mut t = m.create_data();
         m.calc_terminal(&mut t, x.as_slice());
@@ -55,7 +55,7 @@ fn lqr_values_match_the_formulas() {
         let tc = 0.5 * x.dot(&(m.q() * &x)) + m.q_vec().dot(&x);
         assert!((t.cost - tc).abs() < 1e-12 * (1.0 + tc.abs()));
         assert_eq!(t.xnext, x);
-        assert!(max_diff(t.lx.as_slice(), (m.q() * &x + m.q_vec()).as_slice()) < 1e-12);
+        assert!(max_diff(t.l.lx.as_slice(), (m.q() * &x + m.q_vec()).as_slice()) < 1e-12);
     }
 }
 

@@ -10,14 +10,14 @@ use std::sync::Arc;
 /// Max error of every block, relative to `1 + |analytic|∞`.
 fn compare(a: &ActionData, n: &ActionData, running: bool) -> f64 {
     let rel = |x: &[f64], y: &[f64]| max_diff(x, y) / (1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs())));
-    let mut e = rel(a.lx.as_slice(), n.lx.as_slice()).max(rel(a.lxx.as_slice(), n.lxx.as_slice()));
+    let mut e = rel(a.l.lx.as_slice(), n.l.lx.as_slice()).max(rel(a.l.lxx.as_slice(), n.l.lxx.as_slice()));
     if running {
         for (x, y) in [
             (a.fx.as_slice(), n.fx.as_slice()),
             (a.fu.as_slice(), n.fu.as_slice()),
-            (a.lu.as_slice(), n.lu.as_slice()),
-            (a.lxu.as_slice(), n.lxu.as_slice()),
-            (a.luu.as_slice(), n.luu.as_slice()),
+            (a.l.lu.as_slice(), n.l.lu.as_slice()),
+            (a.l.lxu.as_slice(), n.l.lxu.as_slice()),
+            (a.l.luu.as_slice(), n.l.luu.as_slice()),
         ] {
             e = e.max(rel(x, y));
         }
@@ -73,6 +73,6 @@ fn numdiff_without_hessians_leaves_them_zero_and_names_itself() {
     let nd = NumDiffActionModel::new(Arc::new(Unicycle::new())).without_hessians();
     assert_eq!(nd.name(), "numdiff(unicycle)");
     let d = eval(&nd, &[0.1, 0.2, 0.3], &[0.4, 0.5]);
-    assert!(d.lxx.iter().chain(d.luu.iter()).all(|&v| v == 0.0));
-    assert!((d.lu[0] - 0.4).abs() < 1e-8);
+    assert!(d.l.lxx.iter().chain(d.l.luu.iter()).all(|&v| v == 0.0));
+    assert!((d.l.lu[0] - 0.4).abs() < 1e-8);
 }

@@ -31,8 +31,8 @@ fn unicycle_matches_crocoddyl_values() {
         // r = (10 x, 1 u), ℓ = ½‖r‖².
         let cost = 0.5 * 100.0 * x.norm_squared() + 0.5 * u.norm_squared();
         assert!((d.cost - cost).abs() < 1e-12 * cost.max(1.0));
-        assert!(max_diff(d.lx.as_slice(), (x.clone() * 100.0).as_slice()) < 1e-12);
-        assert!(max_diff(d.lu.as_slice(), u.as_slice()) < 1e-12);
+        assert!(max_diff(d.l.lx.as_slice(), (x.clone() * 100.0).as_slice()) < 1e-12);
+        assert!(max_diff(d.l.lu.as_slice(), u.as_slice()) < 1e-12);
         let mut t = m.create_data();
         m.calc_terminal(&mut t, x.as_slice());
         assert!((t.cost - 50.0 * x.norm_squared()).abs() < 1e-12 * cost.max(1.0));

@@ -26,11 +26,11 @@ fn knot(ndx: usize, nu: usize) -> (ActionData, DVector<f64>, DMatrix<f64>) {
     let mut d = ActionData::with_shape(DataShape { nx: ndx, ndx, nu });
     d.fx = DMatrix::identity(ndx, ndx) * 0.95 + g(ndx, ndx) * (0.1 / (ndx as f64).sqrt());
     d.fu = g(ndx, nu);
-    d.lx = g(ndx, 1).column(0).into();
-    d.lu = g(nu, 1).column(0).into();
-    d.lxx = spd(g(ndx, ndx));
-    d.luu = spd(g(nu, nu));
-    d.lxu = g(ndx, nu) * 0.01;
+    d.l.lx = g(ndx, 1).column(0).into();
+    d.l.lu = g(nu, 1).column(0).into();
+    d.l.lxx = spd(g(ndx, ndx));
+    d.l.luu = spd(g(nu, nu));
+    d.l.lxu = g(ndx, nu) * 0.01;
     let vx = g(ndx, 1).column(0).into();
     let vxx = spd(g(ndx, ndx));
     (d, vx, vxx)

@@ -71,12 +71,12 @@ impl KktSolver {
             let d = pb.running_data(t);
             state.diff(self.xs[t + 1].as_slice(), d.xnext.as_slice(), self.fs[t + 1].as_mut_slice());
             let (xo, uo, nu) = (t * ndx, uoff[t], nus[t]);
-            m.view_mut((xo, xo), (ndx, ndx)).copy_from(&d.lxx);
-            m.view_mut((xo, uo), (ndx, nu)).copy_from(&d.lxu);
-            m.view_mut((uo, xo), (nu, ndx)).tr_copy_from(&d.lxu);
-            m.view_mut((uo, uo), (nu, nu)).copy_from(&d.luu);
-            rhs.rows_mut(xo, ndx).copy_from(&(-&d.lx));
-            rhs.rows_mut(uo, nu).copy_from(&(-&d.lu));
+            m.view_mut((xo, xo), (ndx, ndx)).copy_from(&d.l.lxx);
+            m.view_mut((xo, uo), (ndx, nu)).copy_from(&d.l.lxu);
+            m.view_mut((uo, xo), (nu, ndx)).tr_copy_from(&d.l.lxu);
+            m.view_mut((uo, uo), (nu, nu)).copy_from(&d.l.luu);
+            rhs.rows_mut(xo, ndx).copy_from(&(-&d.l.lx));
+            rhs.rows_mut(uo, nu).copy_from(&(-&d.l.lu));
             // constraint row block t+1: δx_{t+1} − Fx δx_t − Fu δu_t = f_{t+1}
             let co = nz + (t + 1) * ndx;
             m.view_mut((co, (t + 1) * ndx), (ndx, ndx)).fill_with_identity();
@@ -86,8 +86,8 @@ impl KktSolver {
         }
         let dt = pb.terminal_data();
         let xo = t_end * ndx;
-        m.view_mut((xo, xo), (ndx, ndx)).copy_from(&dt.lxx);
-        rhs.rows_mut(xo, ndx).copy_from(&(-&dt.lx));
+        m.view_mut((xo, xo), (ndx, ndx)).copy_from(&dt.l.lxx);
+        rhs.rows_mut(xo, ndx).copy_from(&(-&dt.l.lx));
         m.view_mut((nz, 0), (ndx, ndx)).fill_with_identity();
         rhs.rows_mut(nz, ndx).copy_from(&self.fs[0]);
         // symmetric KKT: mirror the constraint blocks

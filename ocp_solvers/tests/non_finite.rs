@@ -36,11 +36,11 @@ impl Poisoned {
                 DataBlock::Xnext => d.xnext[1] = f64::NAN,
                 DataBlock::Fx => d.fx[(1, 0)] = f64::NAN,
                 DataBlock::Fu => d.fu[(0, 1)] = f64::NAN,
-                DataBlock::Lx => d.lx[1] = f64::INFINITY,
-                DataBlock::Lu => d.lu[0] = f64::NAN,
-                DataBlock::Lxx => d.lxx[(1, 1)] = f64::NAN,
-                DataBlock::Lxu => d.lxu[(0, 1)] = f64::NAN,
-                DataBlock::Luu => d.luu[(1, 1)] = f64::NAN,
+                DataBlock::Lx => d.l.lx[1] = f64::INFINITY,
+                DataBlock::Lu => d.l.lu[0] = f64::NAN,
+                DataBlock::Lxx => d.l.lxx[(1, 1)] = f64::NAN,
+                DataBlock::Lxu => d.l.lxu[(0, 1)] = f64::NAN,
+                DataBlock::Luu => d.l.luu[(1, 1)] = f64::NAN,
             }
         }
     }
@@ -57,8 +57,8 @@ impl ActionModel for Poisoned {
         let mut d = ActionData::for_model(self);
         d.fx.fill_with_identity();
         d.fu.fill_with_identity();
-        d.lxx.fill_with_identity();
-        d.luu.fill_with_identity();
+        d.l.lxx.fill_with_identity();
+        d.l.luu.fill_with_identity();
         d
     }
     fn calc(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
@@ -71,12 +71,12 @@ impl ActionModel for Poisoned {
     fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
         d.fx.fill_with_identity();
         d.fu.fill_with_identity();
-        d.lxx.fill_with_identity();
-        d.luu.fill_with_identity();
-        d.lxu.fill(0.0);
+        d.l.lxx.fill_with_identity();
+        d.l.luu.fill_with_identity();
+        d.l.lxu.fill(0.0);
         for i in 0..2 {
-            d.lx[i] = x[i];
-            d.lu[i] = u[i];
+            d.l.lx[i] = x[i];
+            d.l.lu[i] = u[i];
         }
         self.poison(d, u, &DataBlock::ALL);
     }

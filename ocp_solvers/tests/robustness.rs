@@ -23,9 +23,9 @@ impl ActionModel for Integrator {
         let mut d = ActionData::for_model(self);
         d.fx.fill_with_identity();
         d.fu.fill_with_identity();
-        d.lxx.fill_with_identity();
-        d.luu.fill_with_identity();
-        d.luu *= self.w;
+        d.l.lxx.fill_with_identity();
+        d.l.luu.fill_with_identity();
+        d.l.luu *= self.w;
         d
     }
     fn calc(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
@@ -40,11 +40,11 @@ impl ActionModel for Integrator {
     fn calc_diff(&self, d: &mut ActionData, x: &[f64], u: &[f64]) {
         let bad = x[0].abs() > self.nan_beyond;
         for i in 0..2 {
-            d.lx[i] = if bad { f64::NAN } else { x[i] };
-            d.lu[i] = self.w * u[i];
+            d.l.lx[i] = if bad { f64::NAN } else { x[i] };
+            d.l.lu[i] = self.w * u[i];
             if self.double_well {
-                d.lu[i] += u[i] * (u[i] * u[i] - 1.0);
-                d.luu[(i, i)] = self.w + 3.0 * u[i] * u[i] - 1.0;
+                d.l.lu[i] += u[i] * (u[i] * u[i] - 1.0);
+                d.l.luu[(i, i)] = self.w + 3.0 * u[i] * u[i] - 1.0;
             }
         }
     }

@@ -289,5 +289,5 @@ fn updating_a_force_node_in_place_equals_building_it_anew() {
     assert_eq!(da.cost, db.cost);
     assert_eq!(da.xnext, db.xnext);
     assert_eq!(da.fx, db.fx);
-    assert_eq!(da.lxx, db.lxx);
+    assert_eq!(da.l.lxx, db.l.lxx);
 }

@@ -2,6 +2,7 @@
 
 use super::{BlockReport, CheckOptions, CheckReport};
 use crate::action::{check_point, ActionData, ActionModel};
+use crate::cost_derivatives::CostDerivatives;
 use crate::error::{Location, Result};
 use crate::linalg::{mview_mut, AssignOp, DMatrix, DVector};
 
@@ -13,11 +14,7 @@ fn inf_norm(v: &[f64]) -> f64 {
 struct Estimates {
     fx: DMatrix<f64>,
     fu: DMatrix<f64>,
-    lx: DVector<f64>,
-    lu: DVector<f64>,
-    lxx: DMatrix<f64>,
-    lxu: DMatrix<f64>,
-    luu: DMatrix<f64>,
+    l: CostDerivatives,
 }
 
 /// Checks `Fx, Fu, Lx, Lu` (and `Lxx, Lxu, Luu` when `options.check_hessians`) of a running
@@ -72,10 +69,10 @@ fn combined_evaluation(model: &dyn ActionModel, d0: &ActionData, x: &[f64], u: &
     model.calc_and_diff(&mut dc, x, u);
     let all = |d: &ActionData| -> Vec<f64> {
         let mut v = vec![d.cost];
-        for b in [d.xnext.as_slice(), d.fx.as_slice(), d.fu.as_slice(), d.lx.as_slice(), d.lu.as_slice()] {
+        for b in [d.xnext.as_slice(), d.fx.as_slice(), d.fu.as_slice(), d.l.lx.as_slice(), d.l.lu.as_slice()] {
             v.extend_from_slice(b);
         }
-        for b in [d.lxx.as_slice(), d.lxu.as_slice(), d.luu.as_slice()] {
+        for b in [d.l.lxx.as_slice(), d.l.lxu.as_slice(), d.l.luu.as_slice()] {
             v.extend_from_slice(b);
         }
         v
@@ -156,15 +153,8 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
     eval(model, &mut d0, x, u, true);
 
     let hx = opt.step * inf_norm(x).max(1.0);
-    let mut est = Estimates {
-        fx: DMatrix::zeros(ndx, ndx),
-        fu: DMatrix::zeros(ndx, nu),
-        lx: DVector::zeros(ndx),
-        lu: DVector::zeros(nu),
-        lxx: DMatrix::zeros(ndx, ndx),
-        lxu: DMatrix::zeros(ndx, nu),
-        luu: DMatrix::zeros(nu, nu),
-    };
+    let mut est =
+        Estimates { fx: DMatrix::zeros(ndx, ndx), fu: DMatrix::zeros(ndx, nu), l: CostDerivatives::zeros(ndx, nu) };
     let (mut xp, mut xm) = (vec![0.0; nx], vec![0.0; nx]);
     let mut dx = vec![0.0; ndx];
     let (mut tp, mut tm) = (vec![0.0; ndx], vec![0.0; ndx]);
@@ -179,14 +169,14 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
         eval(model, &mut dp, &xp, u, opt.check_hessians);
         if opt.check_hessians {
             state.jintegrate(x, &dx, None, Some(mview_mut(&mut jint)), AssignOp::Set);
-            gp.gemv_tr(1.0, &jint, &dp.lx, 0.0);
+            gp.gemv_tr(1.0, &jint, &dp.l.lx, 0.0);
         }
         dx[j] = -hx;
         state.integrate(x, &dx, &mut xm);
         eval(model, &mut dm, &xm, u, opt.check_hessians);
         if opt.check_hessians {
             state.jintegrate(x, &dx, None, Some(mview_mut(&mut jint)), AssignOp::Set);
-            gm.gemv_tr(1.0, &jint, &dm.lx, 0.0);
+            gm.gemv_tr(1.0, &jint, &dm.l.lx, 0.0);
         }
         if u.is_some() {
             state.diff(d0.xnext.as_slice(), dp.xnext.as_slice(), &mut tp);
@@ -196,10 +186,10 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
             }
             f_scale_x = f_scale_x.max(inf_norm(dp.xnext.as_slice()));
         }
-        est.lx[j] = (dp.cost - dm.cost) / (2.0 * hx);
+        est.l.lx[j] = (dp.cost - dm.cost) / (2.0 * hx);
         if opt.check_hessians {
             for i in 0..ndx {
-                est.lxx[(i, j)] = (gp[i] - gm[i]) / (2.0 * hx);
+                est.l.lxx[(i, j)] = (gp[i] - gm[i]) / (2.0 * hx);
             }
         }
     }
@@ -223,13 +213,13 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
                 est.fu[(i, j)] = (tp[i] - tm[i]) / (2.0 * hu);
             }
             f_scale_u = f_scale_u.max(inf_norm(dp.xnext.as_slice()));
-            est.lu[j] = (dp.cost - dm.cost) / (2.0 * hu);
+            est.l.lu[j] = (dp.cost - dm.cost) / (2.0 * hu);
             if opt.check_hessians {
                 for i in 0..nu {
-                    est.luu[(i, j)] = (dp.lu[i] - dm.lu[i]) / (2.0 * hu);
+                    est.l.luu[(i, j)] = (dp.l.lu[i] - dm.l.lu[i]) / (2.0 * hu);
                 }
                 for i in 0..ndx {
-                    est.lxu[(i, j)] = (dp.lx[i] - dm.lx[i]) / (2.0 * hu);
+                    est.l.lxu[(i, j)] = (dp.l.lx[i] - dm.l.lx[i]) / (2.0 * hu);
                 }
             }
         }
@@ -239,24 +229,24 @@ fn check(model: &dyn ActionModel, x: &[f64], u: Option<&[f64]>, opt: &CheckOptio
         blocks.push(BlockReport::compare("Fu", ndx, nu, d0.fu.as_slice(), est.fu.as_slice(), t));
     }
     let t = |b: &[f64]| tol(hx, b, cost_scale);
-    blocks.extend(split.compare(&["Lx", "Lp"], (ndx, 1), (true, false), d0.lx.as_slice(), est.lx.as_slice(), t));
+    blocks.extend(split.compare(&["Lx", "Lp"], (ndx, 1), (true, false), d0.l.lx.as_slice(), est.l.lx.as_slice(), t));
     if let Some(u) = u {
         let hu = opt.step * inf_norm(u).max(1.0);
-        let t = tol(hu, d0.lu.as_slice(), cost_scale);
-        blocks.push(BlockReport::compare("Lu", nu, 1, d0.lu.as_slice(), est.lu.as_slice(), t));
+        let t = tol(hu, d0.l.lu.as_slice(), cost_scale);
+        blocks.push(BlockReport::compare("Lu", nu, 1, d0.l.lu.as_slice(), est.l.lu.as_slice(), t));
     }
     if opt.check_hessians {
-        let g_scale = inf_norm(d0.lx.as_slice());
+        let g_scale = inf_norm(d0.l.lx.as_slice());
         let t = |b: &[f64]| tol(hx, b, g_scale);
         let names = ["Lxx", "Lxp", "Lpx", "Lpp"];
-        blocks.extend(split.compare(&names, (ndx, ndx), (true, true), d0.lxx.as_slice(), est.lxx.as_slice(), t));
+        blocks.extend(split.compare(&names, (ndx, ndx), (true, true), d0.l.lxx.as_slice(), est.l.lxx.as_slice(), t));
         if let Some(u) = u {
             let hu = opt.step * inf_norm(u).max(1.0);
             let t = |b: &[f64]| tol(hu, b, g_scale);
-            let (a, n) = (d0.lxu.as_slice(), est.lxu.as_slice());
+            let (a, n) = (d0.l.lxu.as_slice(), est.l.lxu.as_slice());
             blocks.extend(split.compare(&["Lxu", "Lpu"], (ndx, nu), (true, false), a, n, t));
-            let t = tol(hu, d0.luu.as_slice(), inf_norm(d0.lu.as_slice()));
-            blocks.push(BlockReport::compare("Luu", nu, nu, d0.luu.as_slice(), est.luu.as_slice(), t));
+            let t = tol(hu, d0.l.luu.as_slice(), inf_norm(d0.l.lu.as_slice()));
+            blocks.push(BlockReport::compare("Luu", nu, nu, d0.l.luu.as_slice(), est.l.luu.as_slice(), t));
         }
     }
     if let Some(u) = u {

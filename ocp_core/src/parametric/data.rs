@@ -2,12 +2,14 @@
 
 use super::ParametricActionModel;
 use crate::action::Shape2;
+use crate::cost_derivatives::CostDerivatives;
 use crate::error::{Location, OcpError, Result};
-use crate::linalg::{DMatrix, DVector};
+use crate::linalg::{copy_block, copy_block_transposed, DMatrix, DVector};
 use std::any::Any;
 
 /// Buffers of a [`super::ParametricActionModel`]: the blocks of [`crate::ActionData`] plus
-/// those with respect to the parameters `p` (size `np`).
+/// those with respect to the parameters `p` (size `np`). The cost's derivatives in `x` and `u`
+/// are in `l`, those involving `p` in `lp`, `lxp`, `lpp`, `lpu`.
 #[derive(Debug)]
 pub struct ParametricData {
     /// `ℓ(x, p, u)`.
@@ -20,24 +22,16 @@ pub struct ParametricData {
     pub fp: DMatrix<f64>,
     /// `∂f/∂u`, `ndx × nu`.
     pub fu: DMatrix<f64>,
-    /// `∂ℓ/∂x`.
-    pub lx: DVector<f64>,
-    /// `∂ℓ/∂p`.
+    /// The derivatives of `ℓ` in `x` and `u`: `Lx`, `Lu`, `Lxx`, `Lxu`, `Luu`.
+    pub l: CostDerivatives,
+    /// `∂ℓ/∂p`, size `np`.
     pub lp: DVector<f64>,
-    /// `∂ℓ/∂u`.
-    pub lu: DVector<f64>,
-    /// `∂²ℓ/∂x²`.
-    pub lxx: DMatrix<f64>,
     /// `∂²ℓ/∂x∂p`, `ndx × np`.
     pub lxp: DMatrix<f64>,
-    /// `∂²ℓ/∂x∂u`, `ndx × nu`.
-    pub lxu: DMatrix<f64>,
     /// `∂²ℓ/∂p²`, `np × np`.
     pub lpp: DMatrix<f64>,
     /// `∂²ℓ/∂p∂u`, `np × nu`.
     pub lpu: DMatrix<f64>,
-    /// `∂²ℓ/∂u²`.
-    pub luu: DMatrix<f64>,
     /// Model-specific workspace (see [`crate::workspace`]).
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
 }
@@ -77,15 +71,11 @@ impl ParametricData {
             fx: DMatrix::zeros(ndx, ndx),
             fp: DMatrix::zeros(ndx, np),
             fu: DMatrix::zeros(ndx, nu),
-            lx: DVector::zeros(ndx),
+            l: CostDerivatives::zeros(ndx, nu),
             lp: DVector::zeros(np),
-            lu: DVector::zeros(nu),
-            lxx: DMatrix::zeros(ndx, ndx),
             lxp: DMatrix::zeros(ndx, np),
-            lxu: DMatrix::zeros(ndx, nu),
             lpp: DMatrix::zeros(np, np),
             lpu: DMatrix::zeros(np, nu),
-            luu: DMatrix::zeros(nu, nu),
             workspace: None,
         }
     }
@@ -93,23 +83,20 @@ impl ParametricData {
     /// and `location`.
     pub fn check_shape(&self, shape: ParametricShape, model: &str, location: Location) -> Result<()> {
         let ParametricShape { nx, ndx, np, nu } = shape;
-        let shapes: [(&'static str, Shape2, Shape2); 14] = [
+        let values_and_dynamics: [(&'static str, Shape2, Shape2); 4] = [
             ("xnext", (nx, 1), self.xnext.shape()),
             ("Fx", (ndx, ndx), self.fx.shape()),
             ("Fp", (ndx, np), self.fp.shape()),
             ("Fu", (ndx, nu), self.fu.shape()),
-            ("Lx", (ndx, 1), self.lx.shape()),
+        ];
+        let cost = self.l.shapes(ndx, nu).map(|(block, expected, found)| (block.name(), expected, found));
+        let parameter_costs: [(&'static str, Shape2, Shape2); 4] = [
             ("Lp", (np, 1), self.lp.shape()),
-            ("Lu", (nu, 1), self.lu.shape()),
-            ("Lxx", (ndx, ndx), self.lxx.shape()),
             ("Lxp", (ndx, np), self.lxp.shape()),
-            ("Lxu", (ndx, nu), self.lxu.shape()),
             ("Lpp", (np, np), self.lpp.shape()),
             ("Lpu", (np, nu), self.lpu.shape()),
-            ("Luu", (nu, nu), self.luu.shape()),
-            ("cost", (1, 1), (1, 1)),
         ];
-        for (block, expected, found) in shapes {
+        for (block, expected, found) in values_and_dynamics.into_iter().chain(cost).chain(parameter_costs) {
             if expected != found {
                 return Err(OcpError::ParametricDataShape {
                     model: model.to_string(),
@@ -125,11 +112,29 @@ impl ParametricData {
     /// Zeroes every cost derivative block (`Lx, Lp, Lu, Lxx, Lxp, Lxu, Lpp, Lpu, Luu`), for models
     /// that accumulate several cost terms.
     pub fn clear_cost_derivatives(&mut self) {
-        for v in [&mut self.lx, &mut self.lp, &mut self.lu] {
-            v.as_mut_slice().fill(0.0);
+        self.l.set_zero();
+        self.lp.fill(0.0);
+        for m in [&mut self.lxp, &mut self.lpp, &mut self.lpu] {
+            m.fill(0.0);
         }
-        for m in [&mut self.lxx, &mut self.lxp, &mut self.lxu, &mut self.lpp, &mut self.lpu, &mut self.luu] {
-            m.as_mut_slice().fill(0.0);
+    }
+    /// Writes the cost derivatives with respect to `y = (x, p)` and `u` into `out` (sized for
+    /// `ndx + np` tangent directions): `Ly = [Lx; Lp]`, `Lyy = [[Lxx, Lxp], [Lxpᵀ, Lpp]]` and, if
+    /// `with_u`, `Lu`, `Lyu = [Lxu; Lpu]`, `Luu` (the blocks of [`super::HoldNode`] and
+    /// [`super::ParameterUpdateNode`]).
+    pub(crate) fn write_augmented_cost(&self, out: &mut CostDerivatives, with_u: bool) {
+        let (l, ndx) = (&self.l, self.l.ndx());
+        out.lx.as_mut_slice()[..ndx].copy_from_slice(l.lx.as_slice());
+        out.lx.as_mut_slice()[ndx..].copy_from_slice(self.lp.as_slice());
+        copy_block(&mut out.lxx, 0, 0, &l.lxx);
+        copy_block(&mut out.lxx, 0, ndx, &self.lxp);
+        copy_block_transposed(&mut out.lxx, ndx, 0, &self.lxp);
+        copy_block(&mut out.lxx, ndx, ndx, &self.lpp);
+        if with_u {
+            out.lu.as_mut_slice().copy_from_slice(l.lu.as_slice());
+            copy_block(&mut out.lxu, 0, 0, &l.lxu);
+            copy_block(&mut out.lxu, ndx, 0, &self.lpu);
+            out.luu.as_mut_slice().copy_from_slice(l.luu.as_slice());
         }
     }
     /// Attaches a model-specific workspace.

@@ -4,7 +4,7 @@ use super::{ParametricActionModel, ParametricData, ParametricShape};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds, DataShape};
 use crate::downcast::update_in_place;
 use crate::error::{Location, OcpError, Result};
-use crate::linalg::{copy_block, copy_block_transposed};
+use crate::linalg::copy_block;
 use crate::state::{ProductState, StateManifold};
 use std::sync::Arc;
 
@@ -78,36 +78,23 @@ impl HoldNode {
     fn write_derivatives(&self, data: &mut ActionData, with_u: bool) {
         let ws = workspace::<HoldWorkspace>(&mut data.workspace);
         let d = &ws.inner;
-        let ndx = d.lx.len();
+        let ndx = d.l.ndx();
         copy_block(&mut data.fx, 0, 0, &d.fx);
         copy_block(&mut data.fx, 0, ndx, &d.fp);
-        data.lx.as_mut_slice()[..ndx].copy_from_slice(d.lx.as_slice());
-        data.lx.as_mut_slice()[ndx..].copy_from_slice(d.lp.as_slice());
-        copy_block(&mut data.lxx, 0, 0, &d.lxx);
-        copy_block(&mut data.lxx, 0, ndx, &d.lxp);
-        copy_block_transposed(&mut data.lxx, ndx, 0, &d.lxp);
-        copy_block(&mut data.lxx, ndx, ndx, &d.lpp);
         if with_u {
             copy_block(&mut data.fu, 0, 0, &d.fu);
-            data.lu.as_mut_slice().copy_from_slice(d.lu.as_slice());
-            copy_block(&mut data.lxu, 0, 0, &d.lxu);
-            copy_block(&mut data.lxu, ndx, 0, &d.lpu);
-            data.luu.as_mut_slice().copy_from_slice(d.luu.as_slice());
         }
+        d.write_augmented_cost(&mut data.l, with_u);
     }
 }
 
 /// Swaps the derivative blocks of a parameter-free hold node's data with its inner data's.
 fn exchange_derivatives(data: &mut ActionData) {
-    let ActionData { fx, fu, lx, lu, lxx, lxu, luu, workspace: w, .. } = data;
+    let ActionData { fx, fu, l, workspace: w, .. } = data;
     let inner = &mut workspace::<HoldWorkspace>(w).inner;
     std::mem::swap(fx, &mut inner.fx);
     std::mem::swap(fu, &mut inner.fu);
-    std::mem::swap(lx, &mut inner.lx);
-    std::mem::swap(lu, &mut inner.lu);
-    std::mem::swap(lxx, &mut inner.lxx);
-    std::mem::swap(lxu, &mut inner.lxu);
-    std::mem::swap(luu, &mut inner.luu);
+    std::mem::swap(l, &mut inner.l);
 }
 
 impl ActionModel for HoldNode {

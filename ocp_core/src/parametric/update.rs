@@ -4,7 +4,7 @@ use super::{ParametricCost, ParametricData, ParametricShape};
 use crate::action::{workspace, ActionData, ActionModel, ControlBounds};
 use crate::downcast::update_in_place;
 use crate::error::{Location, OcpError, Result};
-use crate::linalg::{copy_block, copy_block_transposed, DMatrix};
+use crate::linalg::DMatrix;
 use crate::state::{ProductState, StateManifold};
 use std::sync::Arc;
 
@@ -181,20 +181,9 @@ impl ActionModel for ParameterUpdateNode {
     }
     fn calc_diff(&self, data: &mut ActionData, y: &[f64], u: &[f64]) {
         let Some(c) = &self.cost else { return };
-        let (nx, ndx) = (self.base.nx(), self.base.ndx());
-        let (x, p) = y.split_at(nx);
+        let (x, p) = y.split_at(self.base.nx());
         let ws = workspace::<UpdateWorkspace>(&mut data.workspace);
         c.calc_diff(&mut ws.cost, x, p, u);
-        let d = &ws.cost;
-        data.lx.as_mut_slice()[..ndx].copy_from_slice(d.lx.as_slice());
-        data.lx.as_mut_slice()[ndx..].copy_from_slice(d.lp.as_slice());
-        data.lu.as_mut_slice().copy_from_slice(d.lu.as_slice());
-        copy_block(&mut data.lxx, 0, 0, &d.lxx);
-        copy_block(&mut data.lxx, 0, ndx, &d.lxp);
-        copy_block_transposed(&mut data.lxx, ndx, 0, &d.lxp);
-        copy_block(&mut data.lxx, ndx, ndx, &d.lpp);
-        copy_block(&mut data.lxu, 0, 0, &d.lxu);
-        copy_block(&mut data.lxu, ndx, 0, &d.lpu);
-        data.luu.as_mut_slice().copy_from_slice(d.luu.as_slice());
+        ws.cost.write_augmented_cost(&mut data.l, true);
     }
 }

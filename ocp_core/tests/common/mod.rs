@@ -49,16 +49,16 @@ impl ActionModel for Pendulumish {
         d.fx[(1, 1)] = 1.0;
         d.fu[(0, 0)] = dt;
         d.fu[(1, 1)] = dt * x[0];
-        d.lx[0] = x[0] + 2.0 * x[0] * x[1];
-        d.lx[1] = x[1] + x[0] * x[0] + u[0];
-        d.lu[0] = u[0] + x[1];
-        d.lu[1] = u[1];
-        d.lxx[(0, 0)] = 1.0 + 2.0 * x[1];
-        d.lxx[(0, 1)] = 2.0 * x[0];
-        d.lxx[(1, 0)] = 2.0 * x[0];
-        d.lxx[(1, 1)] = 1.0;
-        d.lxu[(1, 0)] = 1.0;
-        d.luu.fill_with_identity();
+        d.l.lx[0] = x[0] + 2.0 * x[0] * x[1];
+        d.l.lx[1] = x[1] + x[0] * x[0] + u[0];
+        d.l.lu[0] = u[0] + x[1];
+        d.l.lu[1] = u[1];
+        d.l.lxx[(0, 0)] = 1.0 + 2.0 * x[1];
+        d.l.lxx[(0, 1)] = 2.0 * x[0];
+        d.l.lxx[(1, 0)] = 2.0 * x[0];
+        d.l.lxx[(1, 1)] = 1.0;
+        d.l.lxu[(1, 0)] = 1.0;
+        d.l.luu.fill_with_identity();
     }
 }
 
@@ -109,12 +109,12 @@ impl ParametricActionModel for ParamToy {
         d.fp[(0, 0)] = dt * x[1];
         d.fp[(1, 1)] = -dt * x[0] * x[0];
         d.fu[(1, 0)] = dt;
-        d.lx[0] = x[0] - p[0] + p[1] * p[1];
-        d.lx[1] = x[1] - p[1];
+        d.l.lx[0] = x[0] - p[0] + p[1] * p[1];
+        d.l.lx[1] = x[1] - p[1];
         d.lp[0] = -(x[0] - p[0]) + p[1] * u[0];
         d.lp[1] = -(x[1] - p[1]) + p[0] * u[0] + 2.0 * x[0] * p[1];
-        d.lu[0] = u[0] + p[0] * p[1];
-        d.lxx.fill_with_identity();
+        d.l.lu[0] = u[0] + p[0] * p[1];
+        d.l.lxx.fill_with_identity();
         d.lxp[(0, 0)] = -1.0;
         d.lxp[(0, 1)] = 2.0 * p[1];
         d.lxp[(1, 1)] = -1.0;
@@ -124,7 +124,7 @@ impl ParametricActionModel for ParamToy {
         d.lpp[(1, 1)] = 1.0 + 2.0 * x[0];
         d.lpu[(0, 0)] = p[1];
         d.lpu[(1, 0)] = p[0];
-        d.luu[(0, 0)] = 1.0;
+        d.l.luu[(0, 0)] = 1.0;
     }
 }
 
@@ -138,25 +138,25 @@ impl ParametricCost for UpdateCost {
         d.cost = 0.5 * self.w * u.iter().map(|a| a * a).sum::<f64>() + x[0] * u[0] + 0.5 * (p[0] + u[0]).powi(2);
     }
     fn calc_diff(&self, d: &mut ParametricData, x: &[f64], p: &[f64], u: &[f64]) {
-        d.lx.fill(0.0);
-        d.lx[0] = u[0];
+        d.l.lx.fill(0.0);
+        d.l.lx[0] = u[0];
         d.lp.fill(0.0);
         d.lp[0] = p[0] + u[0];
         for j in 0..u.len() {
-            d.lu[j] = self.w * u[j];
+            d.l.lu[j] = self.w * u[j];
         }
-        d.lu[0] += x[0] + p[0] + u[0];
-        d.lxx.fill(0.0);
+        d.l.lu[0] += x[0] + p[0] + u[0];
+        d.l.lxx.fill(0.0);
         d.lxp.fill(0.0);
         d.lpp.fill(0.0);
         d.lpp[(0, 0)] = 1.0;
-        d.lxu.fill(0.0);
-        d.lxu[(0, 0)] = 1.0;
+        d.l.lxu.fill(0.0);
+        d.l.lxu[(0, 0)] = 1.0;
         d.lpu.fill(0.0);
         d.lpu[(0, 0)] = 1.0;
-        d.luu.fill_with_identity();
-        d.luu *= self.w;
-        d.luu[(0, 0)] += 1.0;
+        d.l.luu.fill_with_identity();
+        d.l.luu *= self.w;
+        d.l.luu[(0, 0)] += 1.0;
     }
 }
 

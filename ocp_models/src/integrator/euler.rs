@@ -91,6 +91,6 @@ impl ActionModel for SemiImplicitEuler {
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let diff = workspace::<DifferentialData>(&mut data.workspace);
-        self.base.calc_diff_terminal(diff, &mut data.lx, &mut data.lxx, x);
+        self.base.calc_diff_terminal(diff, &mut data.l.lx, &mut data.l.lxx, x);
     }
 }

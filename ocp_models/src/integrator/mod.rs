@@ -180,11 +180,11 @@ fn write_scaled_cost_derivatives(diff: &DifferentialData, dt: f64, out: CostDeri
 macro_rules! cost_blocks {
     ($data:expr) => {
         $crate::cost::CostDerivatives {
-            lx: &mut $data.lx,
-            lu: &mut $data.lu,
-            lxx: &mut $data.lxx,
-            lxu: &mut $data.lxu,
-            luu: &mut $data.luu,
+            lx: &mut $data.l.lx,
+            lu: &mut $data.l.lu,
+            lxx: &mut $data.l.lxx,
+            lxu: &mut $data.l.lxu,
+            luu: &mut $data.l.luu,
         }
     };
 }

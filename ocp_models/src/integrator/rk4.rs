@@ -155,6 +155,6 @@ impl ActionModel for Rk4 {
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let ws = workspace::<Rk4Workspace>(&mut data.workspace);
-        self.base.calc_diff_terminal(&mut ws.stages[0], &mut data.lx, &mut data.lxx, x);
+        self.base.calc_diff_terminal(&mut ws.stages[0], &mut data.l.lx, &mut data.l.lxx, x);
     }
 }

@@ -43,11 +43,11 @@ impl DdpSolver {
         let mut imp = Improvement::default();
 
         let dt = problem.terminal_data();
-        vxx[t_end].copy_from(&dt.lxx);
+        vxx[t_end].copy_from(&dt.l.lxx);
         for i in 0..ndx {
             vxx[t_end][(i, i)] += preg;
         }
-        vx[t_end].copy_from(&dt.lx);
+        vx[t_end].copy_from(&dt.l.lx);
         if !feasible {
             let (vf, fvf) = kernels.gap_terms(&mut vx[t_end], &vxx[t_end], &fs[t_end], dx);
             imp.vx_f += vf;

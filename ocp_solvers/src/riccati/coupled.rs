@@ -64,13 +64,13 @@ impl CoupledBlocks {
 
     /// The blocks of the reduced node: `d`'s state blocks and the gathered control blocks.
     pub fn blocks<'a>(&'a self, d: &'a ActionData) -> LqKnot<'a> {
-        let (ndx, nc) = (d.lx.len(), self.nc);
+        let (ndx, nc) = (d.l.ndx(), self.nc);
         LqKnot {
             fx: d.fx.as_slice(),
             fu: &self.fu[..ndx * nc],
-            lx: d.lx.as_slice(),
+            lx: d.l.lx.as_slice(),
             lu: &self.lu[..nc],
-            lxx: d.lxx.as_slice(),
+            lxx: d.l.lxx.as_slice(),
             lxu: &self.lxu[..ndx * nc],
             luu: &self.luu[..nc * nc],
         }
@@ -79,7 +79,7 @@ impl CoupledBlocks {
     /// True when every decoupled pivot `Luu_jj + shift` is positive and normal (the test
     /// [`crate::kernels::ldl4`] applies to the pivots of the whole node).
     pub fn pivots_positive(&self, d: &ActionData, shift: f64) -> bool {
-        let (nu, luu) = (d.lu.len(), d.luu.as_slice());
+        let (nu, luu) = (d.l.nu(), d.l.luu.as_slice());
         bits(self.alone).all(|j| luu[j * nu + j] + shift >= f64::MIN_POSITIVE)
     }
 }
@@ -109,9 +109,9 @@ fn split_controls_sized<A: Arith>(
     ndx: usize,
     nu: usize,
 ) -> bool {
-    assert!(ndx == d.lx.len() && nu == d.lu.len() && nu <= 64);
+    assert!(ndx == d.l.ndx() && nu == d.l.nu() && nu <= 64);
     assert!(nu <= red.capacity() && masks.len() >= ndx + nu);
-    let (fu, lxu, luu, lu) = (d.fu.as_slice(), d.lxu.as_slice(), d.luu.as_slice(), d.lu.as_slice());
+    let (fu, lxu, luu, lu) = (d.fu.as_slice(), d.l.lxu.as_slice(), d.l.luu.as_slice(), d.l.lu.as_slice());
     column_masks::<A>(fu, ndx, nu, &mut masks[ndx..]);
     // candidates: a zero column of Fu; then a nonzero (NaN included) in the column of Lxu, a
     // non-finite Lu_j or Luu_jj, or a nonzero below the diagonal of Luu (the triangle the pass
@@ -203,10 +203,10 @@ fn scatter_gains_sized<A: Arith>(
     ndx: usize,
     nu: usize,
 ) -> f64 {
-    assert!(ndx == d.lx.len() && nu == d.lu.len() && kfb.len() == nu * ndx && kff.len() == nu);
+    assert!(ndx == d.l.ndx() && nu == d.l.nu() && kfb.len() == nu * ndx && kff.len() == nu);
     let nc = red.nc;
     let (k, kk) = (kfb.as_mut_slice(), kff.as_mut_slice());
-    let (luu, lu) = (d.luu.as_slice(), d.lu.as_slice());
+    let (luu, lu) = (d.l.luu.as_slice(), d.l.lu.as_slice());
     let (kc, kfc) = (&red.kfb[..nc * ndx], &red.kff[..nc]);
     let mut row = [0usize; 64];
     let mut qu_k = 0.0;

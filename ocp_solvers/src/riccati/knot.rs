@@ -29,11 +29,11 @@ impl<'a> LqKnot<'a> {
         Self {
             fx: d.fx.as_slice(),
             fu: d.fu.as_slice(),
-            lx: d.lx.as_slice(),
-            lu: d.lu.as_slice(),
-            lxx: d.lxx.as_slice(),
-            lxu: d.lxu.as_slice(),
-            luu: d.luu.as_slice(),
+            lx: d.l.lx.as_slice(),
+            lu: d.l.lu.as_slice(),
+            lxx: d.l.lxx.as_slice(),
+            lxu: d.l.lxu.as_slice(),
+            luu: d.l.luu.as_slice(),
         }
     }
 

@@ -42,17 +42,17 @@ pub fn backward_step(
     shift: f64,
     preg: f64,
 ) -> Option<ReferenceStep> {
-    let (ndx, nu) = (d.lx.len(), d.lu.len());
+    let (ndx, nu) = (d.l.ndx(), d.l.nu());
     let lower = |m: &DMatrix<f64>| {
         let l = m.lower_triangle();
         &l + l.transpose() - DMatrix::from_diagonal(&m.diagonal())
     };
     let (fx, fu) = (&d.fx, &d.fu);
-    let qx = &d.lx + fx.tr_mul(vx1);
-    let qu = &d.lu + fu.tr_mul(vx1);
-    let qxx = lower(&d.lxx) + fx.tr_mul(&(vxx1 * fx));
-    let qxu = &d.lxu + fx.tr_mul(&(vxx1 * fu));
-    let quu = lower(&d.luu) + fu.tr_mul(&(vxx1 * fu));
+    let qx = &d.l.lx + fx.tr_mul(vx1);
+    let qu = &d.l.lu + fu.tr_mul(vx1);
+    let qxx = lower(&d.l.lxx) + fx.tr_mul(&(vxx1 * fx));
+    let qxu = &d.l.lxu + fx.tr_mul(&(vxx1 * fu));
+    let quu = lower(&d.l.luu) + fu.tr_mul(&(vxx1 * fu));
     let h = quu + DMatrix::identity(nu, nu) * shift;
     let chol = h.cholesky()?;
     let kff = chol.solve(&qu);

@@ -131,7 +131,7 @@ impl StepKernels {
 
     /// See `coupled.rs`.
     pub fn split(&self, red: &mut CoupledBlocks, masks: &mut [u64], d: &ActionData) -> bool {
-        let (ndx, nu) = (d.lx.len(), d.lu.len());
+        let (ndx, nu) = (d.l.ndx(), d.l.nu());
         self.check(ndx, nu);
         // SAFETY: as in `q_function`
         unsafe { (self.table.split)(red, masks, d, ndx, nu) }
@@ -147,7 +147,7 @@ impl StepKernels {
         kfb: &mut DMatrix<f64>,
         kff: &mut DVector<f64>,
     ) -> f64 {
-        let (ndx, nu) = (d.lx.len(), d.lu.len());
+        let (ndx, nu) = (d.l.ndx(), d.l.nu());
         self.check(ndx, nu);
         // SAFETY: as in `q_function`
         unsafe { (self.table.scatter)(red, d, qu, shift, kfb, kff, ndx, nu) }

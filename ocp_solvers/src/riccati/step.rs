@@ -143,7 +143,7 @@ impl KnotKernels {
         preg: f64,
         options: &SolverOptions,
     ) -> Result<StepImprovement, StepFailure> {
-        let (ndx, nu) = (d.lx.len(), d.lu.len());
+        let (ndx, nu) = (d.l.ndx(), d.l.nu());
         let full = self.for_shape(ndx, nu);
         let split =
             bounds.is_none() && nu <= MAX_REGISTER_NU && (MIN_DECOUPLED_STATES..=MAX_SPARSE_ROWS).contains(&ndx);

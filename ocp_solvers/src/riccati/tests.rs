@@ -34,11 +34,11 @@ fn random_knot(ndx: usize, nu: usize, s: Structure, seed: u64) -> (ActionData, D
     let mut d = ActionData::with_shape(DataShape { nx: ndx, ndx, nu });
     d.fx = DMatrix::identity(ndx, ndx) * 0.95 + uniform(&mut rng, ndx, ndx) * (0.1 / (ndx as f64).sqrt());
     d.fu = uniform(&mut rng, ndx, nu);
-    d.lx = uniform(&mut rng, ndx, 1).column(0).into();
-    d.lu = uniform(&mut rng, nu, 1).column(0).into();
-    d.lxx = spd(&mut rng, ndx);
-    d.luu = spd(&mut rng, nu);
-    d.lxu = uniform(&mut rng, ndx, nu) * (0.1 / ((ndx * nu) as f64).sqrt());
+    d.l.lx = uniform(&mut rng, ndx, 1).column(0).into();
+    d.l.lu = uniform(&mut rng, nu, 1).column(0).into();
+    d.l.lxx = spd(&mut rng, ndx);
+    d.l.luu = spd(&mut rng, nu);
+    d.l.lxu = uniform(&mut rng, ndx, nu) * (0.1 / ((ndx * nu) as f64).sqrt());
     match s {
         Structure::Dense => {}
         Structure::Sparse => {
@@ -51,11 +51,11 @@ fn random_knot(ndx: usize, nu: usize, s: Structure, seed: u64) -> (ActionData, D
         Structure::Decoupled => {
             for j in (1..nu).step_by(2) {
                 d.fu.column_mut(j).fill(0.0);
-                d.lxu.column_mut(j).fill(0.0);
+                d.l.lxu.column_mut(j).fill(0.0);
                 for i in 0..nu {
                     if i != j {
-                        d.luu[(i, j)] = 0.0;
-                        d.luu[(j, i)] = 0.0;
+                        d.l.luu[(i, j)] = 0.0;
+                        d.l.luu[(j, i)] = 0.0;
                     }
                 }
             }
@@ -76,7 +76,7 @@ struct Tuned {
 }
 
 fn tuned(kernels: &mut KnotKernels, d: &ActionData, vx1: &DVector<f64>, vxx1: &DMatrix<f64>, preg: f64) -> Tuned {
-    let (ndx, nu) = (d.lx.len(), d.lu.len());
+    let (ndx, nu) = (d.l.ndx(), d.l.nu());
     kernels.reserve(ndx, nu);
     let mut f = StageFactor::new(ndx, nu);
     let (mut vx, mut vxx) = (DVector::from_element(ndx, f64::NAN), DMatrix::from_element(ndx, ndx, f64::NAN));
@@ -155,7 +155,7 @@ fn the_tuned_step_equals_the_reference_on_random_knots_of_every_size() {
 #[test]
 fn a_knot_that_is_not_convex_gets_a_local_shift_and_a_convex_value_function() {
     let (mut d, vx1, vxx1) = random_knot(6, 3, Structure::Dense, 7);
-    d.luu = -DMatrix::identity(3, 3) * 50.0;
+    d.l.luu = -DMatrix::identity(3, 3) * 50.0;
     let mut kernels = KnotKernels::new();
     let t = tuned(&mut kernels, &d, &vx1, &vxx1, 1e-9);
     assert!(t.imp.local_shift > 0.0);

@@ -46,12 +46,12 @@ pub fn control_gradient(pb: &mut ShootingProblem, xs: &[DVector<f64>], us: &[DVe
     pb.calc(xs, us).unwrap();
     pb.calc_diff(xs, us).unwrap();
     let t_end = pb.horizon();
-    let mut lam = pb.terminal_data().lx.clone();
+    let mut lam = pb.terminal_data().l.lx.clone();
     let mut g = vec![DVector::zeros(0); t_end];
     for t in (0..t_end).rev() {
         let d = pb.running_data(t);
-        g[t] = &d.lu + d.fu.transpose() * &lam;
-        lam = &d.lx + d.fx.transpose() * &lam;
+        g[t] = &d.l.lu + d.fu.transpose() * &lam;
+        lam = &d.l.lx + d.fx.transpose() * &lam;
     }
     g
 }

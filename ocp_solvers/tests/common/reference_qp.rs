@@ -37,12 +37,12 @@ impl TrajectoryQp {
         let mut uo = (t_end + 1) * nx;
         for t in 0..t_end {
             let (d, nu, xo) = (pb.running_data(t), nus[t], t * nx);
-            p.view_mut((xo, xo), (nx, nx)).copy_from(&d.lxx);
-            p.view_mut((xo, uo), (nx, nu)).copy_from(&d.lxu);
-            p.view_mut((uo, xo), (nu, nx)).copy_from(&d.lxu.transpose());
-            p.view_mut((uo, uo), (nu, nu)).copy_from(&d.luu);
-            c.rows_mut(xo, nx).copy_from(&d.lx);
-            c.rows_mut(uo, nu).copy_from(&d.lu);
+            p.view_mut((xo, xo), (nx, nx)).copy_from(&d.l.lxx);
+            p.view_mut((xo, uo), (nx, nu)).copy_from(&d.l.lxu);
+            p.view_mut((uo, xo), (nu, nx)).copy_from(&d.l.lxu.transpose());
+            p.view_mut((uo, uo), (nu, nu)).copy_from(&d.l.luu);
+            c.rows_mut(xo, nx).copy_from(&d.l.lx);
+            c.rows_mut(uo, nu).copy_from(&d.l.lu);
             // x_{t+1} − Fx x_t − Fu u_t = f(0, 0)
             let r = (t + 1) * nx;
             for i in 0..nx {
@@ -59,8 +59,8 @@ impl TrajectoryQp {
             uo += nu;
         }
         let (d, xo) = (pb.terminal_data(), t_end * nx);
-        p.view_mut((xo, xo), (nx, nx)).copy_from(&d.lxx);
-        c.rows_mut(xo, nx).copy_from(&d.lx);
+        p.view_mut((xo, xo), (nx, nx)).copy_from(&d.l.lxx);
+        c.rows_mut(xo, nx).copy_from(&d.l.lx);
         Self { p, c, e_mat, e_rhs, bounds, nx, nus }
     }
 

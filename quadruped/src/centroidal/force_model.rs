@@ -227,7 +227,7 @@ impl ForceModel {
                     // inactive hinge: zero gradient and Hessian
                     continue;
                 }
-                let (lx, lxx) = (d.lx.as_mut_slice(), d.lxx.as_mut_slice());
+                let (lx, lxx) = (d.l.lx.as_mut_slice(), d.l.lxx.as_mut_slice());
                 for a in 0..6 {
                     lx[a] += g[a];
                     for b in 0..6 {
@@ -325,8 +325,8 @@ impl ForceModel {
             return total;
         };
         {
-            let lu: &mut [f64; 12] = d.lu.as_mut_slice().try_into().expect("a force node has 12 controls");
-            let luu: &mut [f64; 144] = d.luu.as_mut_slice().try_into().expect("a force node has 12 controls");
+            let lu: &mut [f64; 12] = d.l.lu.as_mut_slice().try_into().expect("a force node has 12 controls");
+            let luu: &mut [f64; 144] = d.l.luu.as_mut_slice().try_into().expect("a force node has 12 controls");
             for j in 0..12 {
                 lu[j] += scale * w2 * (u[j] - st.u_ref[j]);
                 luu[13 * j] += scale * w2;

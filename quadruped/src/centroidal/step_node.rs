@@ -51,8 +51,8 @@ impl StepCost {
             let w2 = self.step_weights[j % 2].powi(2);
             v += 0.5 * w2 * uj * uj;
             if let Some(d) = d.as_deref_mut() {
-                d.lu[j] += w2 * uj;
-                d.luu[(j, j)] += w2;
+                d.l.lu[j] += w2 * uj;
+                d.l.luu[(j, j)] += w2;
             }
         }
         if let Some(dti) = self.layout.dt_index() {
@@ -73,9 +73,9 @@ impl StepCost {
                     }
                 }
                 for a in 0..2 {
-                    d.lu[2 * l + a] += g[3 + a];
+                    d.l.lu[2 * l + a] += g[3 + a];
                     for b in 0..2 {
-                        d.luu[(2 * l + a, 2 * l + b)] += h[(3 + a, 3 + b)];
+                        d.l.luu[(2 * l + a, 2 * l + b)] += h[(3 + a, 3 + b)];
                     }
                 }
             }
@@ -118,8 +118,8 @@ impl ParametricCost for TimeCost {
         let w2 = self.dt_weight.powi(2);
         d.cost = state_tracking(&self.state_weights, &self.x_ref, x, 1.0, None, Some(d))
             + 0.5 * w2 * (u[0] - self.dt_ref).powi(2);
-        d.lu[0] = w2 * (u[0] - self.dt_ref);
-        d.luu[(0, 0)] = w2;
+        d.l.lu[0] = w2 * (u[0] - self.dt_ref);
+        d.l.luu[(0, 0)] = w2;
     }
 }
 

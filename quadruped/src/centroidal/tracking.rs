@@ -18,8 +18,8 @@ pub(crate) fn state_tracking(
         let (w2, e) = (w[j] * w[j], x[j] - x_ref[j]);
         v += 0.5 * w2 * e * e;
         if let Some(d) = d.as_deref_mut() {
-            d.lx[j] += scale * w2 * e;
-            d.lxx[(j, j)] += scale * w2;
+            d.l.lx[j] += scale * w2 * e;
+            d.l.lxx[(j, j)] += scale * w2;
             if let Some(i) = dt {
                 d.lxp[(j, i)] += w2 * e;
             }
