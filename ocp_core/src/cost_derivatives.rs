@@ -45,6 +45,19 @@ impl CostDerivatives {
         self.lxu.fill(0.0);
         self.luu.fill(0.0);
     }
+    /// `self ← s · other`, block by block (the same shapes): the derivatives of `s·ℓ`.
+    pub fn copy_scaled(&mut self, other: &Self, s: f64) {
+        self.lx.copy_from(&other.lx);
+        self.lx *= s;
+        self.lu.copy_from(&other.lu);
+        self.lu *= s;
+        self.lxx.copy_from(&other.lxx);
+        self.lxx *= s;
+        self.lxu.copy_from(&other.lxu);
+        self.lxu *= s;
+        self.luu.copy_from(&other.luu);
+        self.luu *= s;
+    }
     /// Number of state tangent directions (the size of `Lx`).
     pub fn ndx(&self) -> usize {
         self.lx.len()
@@ -70,7 +83,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn zeros_has_the_block_shapes_and_set_zero_clears_them() {
+    fn zeros_has_the_block_shapes_copy_scaled_scales_and_set_zero_clears() {
         let mut l = CostDerivatives::zeros(3, 2);
         assert_eq!((l.ndx(), l.nu()), (3, 2));
         assert!(l.shapes(3, 2).iter().all(|(_, want, found)| want == found));
@@ -79,6 +92,9 @@ mod tests {
         l.lxx[(2, 0)] = 3.0;
         l.lxu[(1, 1)] = 4.0;
         l.luu[(0, 1)] = 5.0;
+        let mut m = CostDerivatives::zeros(3, 2);
+        m.copy_scaled(&l, 0.5);
+        assert_eq!((m.lx[1], m.lu[0], m.lxx[(2, 0)], m.lxu[(1, 1)], m.luu[(0, 1)]), (0.5, 1.0, 1.5, 2.0, 2.5));
         l.set_zero();
         assert_eq!(l, CostDerivatives::zeros(3, 2));
     }

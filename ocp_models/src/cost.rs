@@ -3,12 +3,13 @@
 use crate::activation::Activation;
 use crate::gauss_newton::{add_gradient, add_hessian_block};
 use crate::residual::{Residual, ResidualData};
-use ocp_core::{workspace, ActionData, DMatrix, DVector, Location, OcpError, Result, StateManifold};
+use ocp_core::{workspace, CostDerivatives, DMatrix, DVector, Location, OcpError, Result, StateManifold};
 use std::any::Any;
 use std::sync::Arc;
 
 /// Buffers of one cost evaluation: the value and a cost-specific workspace (derivatives are
-/// accumulated straight into the caller's [`CostDerivatives`]).
+/// accumulated straight into the caller's [`CostDerivatives`], usually the field `l` of its
+/// data).
 #[derive(Debug)]
 pub struct CostData {
     /// `ℓ(x, u)` after [`Cost::calc`] (unweighted).
@@ -24,47 +25,13 @@ impl CostData {
     }
 }
 
-/// Mutable views of the five cost-derivative blocks of a data (an [`ActionData`] or a
-/// [`crate::DifferentialData`]): `Lx` (`ndx`), `Lu` (`nu`), `Lxx`, `Lxu`, `Luu`.
-#[derive(Debug)]
-pub struct CostDerivatives<'a> {
-    /// `∂ℓ/∂x`.
-    pub lx: &'a mut DVector<f64>,
-    /// `∂ℓ/∂u`.
-    pub lu: &'a mut DVector<f64>,
-    /// `∂²ℓ/∂x²`.
-    pub lxx: &'a mut DMatrix<f64>,
-    /// `∂²ℓ/∂x∂u`.
-    pub lxu: &'a mut DMatrix<f64>,
-    /// `∂²ℓ/∂u²`.
-    pub luu: &'a mut DMatrix<f64>,
-}
-
-impl<'a> CostDerivatives<'a> {
-    /// Splits an action data into its cost-derivative blocks and its workspace, so a model can
-    /// evaluate costs kept in its workspace straight into its own blocks.
-    pub fn split_action(data: &'a mut ActionData) -> (Self, &'a mut Option<Box<dyn Any + Send + Sync>>) {
-        let l = &mut data.l;
-        let d = Self { lx: &mut l.lx, lu: &mut l.lu, lxx: &mut l.lxx, lxu: &mut l.lxu, luu: &mut l.luu };
-        (d, &mut data.workspace)
-    }
-    /// Sets every block to zero.
-    pub fn set_zero(&mut self) {
-        self.lx.fill(0.0);
-        self.lu.fill(0.0);
-        self.lxx.fill(0.0);
-        self.lxu.fill(0.0);
-        self.luu.fill(0.0);
-    }
-    /// Reborrows the views (to pass them on without giving them away).
-    pub fn reborrow(&mut self) -> CostDerivatives<'_> {
-        CostDerivatives { lx: self.lx, lu: self.lu, lxx: self.lxx, lxu: self.lxu, luu: self.luu }
-    }
-}
-
 /// A twice-differentiable cost `ℓ(x, u)` on the manifold `state()` with `nu` controls. Same
 /// contract as [`ocp_core::ActionModel`] (model/data split, `calc_diff` after `calc` at the same
 /// point, sizes assumed valid, no allocation).
+///
+/// A model keeping its costs' datas in its workspace evaluates them straight into its own
+/// blocks, borrowing the two fields apart:
+/// `cost.calc_diff(workspace::<CostData>(&mut data.workspace), x, u, 1.0, &mut data.l)`.
 pub trait Cost: Send + Sync {
     /// The state manifold of `x`.
     fn state(&self) -> &Arc<dyn StateManifold>;
@@ -76,7 +43,7 @@ pub trait Cost: Send + Sync {
     fn calc(&self, data: &mut CostData, x: &[f64], u: &[f64]) -> f64;
     /// Accumulates `w·∇ℓ` and `w·∇²ℓ` into `out`: `Lx += w ∂ℓ/∂x`, `Lu += w ∂ℓ/∂u`,
     /// `Lxx += w ∂²ℓ/∂x²`, `Lxu += w ∂²ℓ/∂x∂u`, `Luu += w ∂²ℓ/∂u²`.
-    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives<'_>);
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives);
 }
 
 /// The cost `ℓ(x, u) = a(r(x, u))` of an [`Activation`] `a` on a [`Residual`] `r`.
@@ -145,18 +112,18 @@ impl Cost for ResidualCost {
         data.cost = self.activation.calc(ws.res.r.as_slice());
         data.cost
     }
-    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives<'_>) {
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives) {
         let ws = workspace::<ResidualCostWorkspace>(&mut data.workspace);
         self.residual.calc_diff(&mut ws.res, x, u);
         self.activation.calc_diff(ws.res.r.as_slice(), &mut ws.ar, &mut ws.arr);
         let res = &ws.res;
         let [bx, bu] = self.residual.jacobian_blocks();
         let diagonal = self.activation.has_diagonal_hessian();
-        add_gradient(out.lx, w, bx, &res.rx, &ws.ar);
-        add_gradient(out.lu, w, bu, &res.ru, &ws.ar);
+        add_gradient(&mut out.lx, w, bx, &res.rx, &ws.ar);
+        add_gradient(&mut out.lu, w, bu, &res.ru, &ws.ar);
         let (x, u) = ((bx, &res.rx), (bu, &res.ru));
-        add_hessian_block(out.lxx, w, x, x, &ws.arr, diagonal, &mut ws.arr_rx);
-        add_hessian_block(out.lxu, w, x, u, &ws.arr, diagonal, &mut ws.arr_ru);
-        add_hessian_block(out.luu, w, u, u, &ws.arr, diagonal, &mut ws.arr_ru);
+        add_hessian_block(&mut out.lxx, w, x, x, &ws.arr, diagonal, &mut ws.arr_rx);
+        add_hessian_block(&mut out.lxu, w, x, u, &ws.arr, diagonal, &mut ws.arr_ru);
+        add_hessian_block(&mut out.luu, w, u, u, &ws.arr, diagonal, &mut ws.arr_ru);
     }
 }

@@ -1,10 +1,10 @@
 //! Weighted sums of named costs, and the running/terminal pair used by the cost-sum–based models.
 
 use crate::activation::WeightedQuadraticActivation;
-use crate::cost::{Cost, CostData, CostDerivatives};
+use crate::cost::{Cost, CostData};
 use crate::residual::{ControlResidual, StateResidual};
 use crate::ResidualCost;
-use ocp_core::{workspace, DVector, Location, OcpError, Result, StateManifold};
+use ocp_core::{workspace, CostDerivatives, DVector, Location, OcpError, Result, StateManifold};
 use std::sync::Arc;
 
 /// One named item of a [`CostSum`].
@@ -105,7 +105,7 @@ impl CostSum {
 
     /// Overwrites `out` with `scale · ∇ℓ` and `scale · ∇²ℓ` (zeroes it, then accumulates); call
     /// after [`Cost::calc`] at the same point.
-    pub fn calc_diff_set(&self, data: &mut CostData, x: &[f64], u: &[f64], scale: f64, out: &mut CostDerivatives<'_>) {
+    pub fn calc_diff_set(&self, data: &mut CostData, x: &[f64], u: &[f64], scale: f64, out: &mut CostDerivatives) {
         out.set_zero();
         self.calc_diff(data, x, u, scale, out);
     }
@@ -132,7 +132,7 @@ impl Cost for CostSum {
         data.cost = total;
         total
     }
-    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives<'_>) {
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives) {
         let ws = workspace::<CostSumWorkspace>(&mut data.workspace);
         for (item, d) in self.items.iter().zip(ws.items.iter_mut()) {
             if item.active {
@@ -248,14 +248,7 @@ impl StageCosts {
         self.running.calc(&mut data.running, x, u)
     }
     /// `out ← scale · (∇ℓ, ∇²ℓ)` at `(x, u)` (after [`Self::calc`]).
-    pub fn calc_diff(
-        &self,
-        data: &mut StageCostsData,
-        x: &[f64],
-        u: &[f64],
-        scale: f64,
-        out: &mut CostDerivatives<'_>,
-    ) {
+    pub fn calc_diff(&self, data: &mut StageCostsData, x: &[f64], u: &[f64], scale: f64, out: &mut CostDerivatives) {
         self.running.calc_diff_set(&mut data.running, x, u, scale, out);
     }
     /// `ℓ_T(x)`.
@@ -264,7 +257,7 @@ impl StageCosts {
     }
     /// `out ← (∇ℓ_T, ∇²ℓ_T)` at `x` (after [`Self::calc_terminal`]); the control blocks are
     /// those of the terminal sum at `u = 0` (zero for state-only costs).
-    pub fn calc_diff_terminal(&self, data: &mut StageCostsData, x: &[f64], out: &mut CostDerivatives<'_>) {
+    pub fn calc_diff_terminal(&self, data: &mut StageCostsData, x: &[f64], out: &mut CostDerivatives) {
         self.terminal.calc_diff_set(&mut data.terminal, x, self.zero_u.as_slice(), 1.0, out);
     }
 }

@@ -13,7 +13,7 @@
 //! | finite-difference derivatives of any model | `numdiff.rs` | [`NumDiffActionModel`] |
 //! | activations `a(r)` | `activation/` | [`Activation`], [`QuadraticActivation`], [`WeightedQuadraticActivation`], [`QuadraticBarrierActivation`], [`SmoothAbsActivation`] |
 //! | residuals `r(x, u)` and the structure of their Jacobians | `residual/` | [`Residual`], [`ResidualData`], [`JacobianBlock`], [`StateResidual`], [`ControlResidual`], [`LinearResidual`] |
-//! | costs, `ℓ = a(r(x, u))` | `cost.rs` | [`Cost`], [`CostData`], [`CostDerivatives`], [`ResidualCost`] |
+//! | costs, `ℓ = a(r(x, u))`, accumulated into an [`ocp_core::CostDerivatives`] | `cost.rs` | [`Cost`], [`CostData`], [`ResidualCost`] |
 //! | the Gauss–Newton products `Rᵀa_r`, `RaᵀA_rr Rb` of a residual cost | `gauss_newton.rs` | |
 //! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
 //! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
@@ -21,7 +21,9 @@
 //! Building a model from costs: put [`ResidualCost`]s in a [`CostSum`] (running) and another
 //! (terminal), pair them in [`StageCosts`], and give that to [`Unicycle::with_costs`],
 //! [`Pendulum::with_costs`] or [`CartPole::with_costs`] — or evaluate it from your own model's
-//! `calc`/`calc_diff` with [`CostDerivatives::split_action`].
+//! `calc`/`calc_diff` straight into its data's derivatives (the field `l`, borrowed apart from the
+//! workspace that holds the [`StageCostsData`]):
+//! `costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l)`.
 //!
 //! ```
 //! use ocp_core::{check_action_model, CheckOptions};
@@ -47,7 +49,7 @@ mod util;
 pub use activation::{
     Activation, QuadraticActivation, QuadraticBarrierActivation, SmoothAbsActivation, WeightedQuadraticActivation,
 };
-pub use cost::{Cost, CostData, CostDerivatives, ResidualCost};
+pub use cost::{Cost, CostData, ResidualCost};
 pub use cost_sum::{CostSum, StageCosts, StageCostsData};
 pub use integrator::{
     CartPole, CartPoleParams, DifferentialActionModel, DifferentialData, Pendulum, PendulumParams, Rk4,

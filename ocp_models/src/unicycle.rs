@@ -1,6 +1,5 @@
 //! Crocoddyl's unicycle.
 
-use crate::cost::CostDerivatives;
 use crate::cost_sum::{StageCosts, StageCostsData};
 use crate::util::{check_bounds, check_positive};
 use ocp_core::{
@@ -122,8 +121,7 @@ impl ActionModel for Unicycle {
         data.fx[(1, 2)] = c * u[0] * self.dt;
         data.fu[(0, 0)] = c * self.dt;
         data.fu[(1, 0)] = s * self.dt;
-        let (mut out, ws) = CostDerivatives::split_action(data);
-        self.costs.calc_diff(workspace::<StageCostsData>(ws), x, u, 1.0, &mut out);
+        self.costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
     /// `ℓ_T(x)`, `x⁺ = x`.
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
@@ -131,7 +129,6 @@ impl ActionModel for Unicycle {
         data.cost = self.costs.calc_terminal(workspace::<StageCostsData>(&mut data.workspace), x);
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
-        let (mut out, ws) = CostDerivatives::split_action(data);
-        self.costs.calc_diff_terminal(workspace::<StageCostsData>(ws), x, &mut out);
+        self.costs.calc_diff_terminal(workspace::<StageCostsData>(&mut data.workspace), x, &mut data.l);
     }
 }

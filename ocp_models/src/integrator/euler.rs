@@ -1,6 +1,6 @@
 //! The semi-implicit (symplectic) Euler integrator.
 
-use super::{cost_blocks, write_scaled_cost_derivatives, DifferentialActionModel, DifferentialData, IntegratorBase};
+use super::{DifferentialActionModel, DifferentialData, IntegratorBase};
 use ocp_core::{workspace, ActionData, ActionModel, ControlBounds, Result, StateManifold};
 use std::sync::Arc;
 
@@ -83,7 +83,7 @@ impl ActionModel for SemiImplicitEuler {
         let mut fuq = data.fu.view_mut((0, 0), (nv, nu));
         fuq.copy_from(&diff.au);
         fuq *= dt * dt;
-        write_scaled_cost_derivatives(diff, dt, cost_blocks!(data));
+        data.l.copy_scaled(&diff.l, dt);
     }
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let diff = workspace::<DifferentialData>(&mut data.workspace);
@@ -91,6 +91,6 @@ impl ActionModel for SemiImplicitEuler {
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let diff = workspace::<DifferentialData>(&mut data.workspace);
-        self.base.calc_diff_terminal(diff, &mut data.l.lx, &mut data.l.lxx, x);
+        self.base.calc_diff_terminal(diff, &mut data.l, x);
     }
 }

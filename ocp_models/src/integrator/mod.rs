@@ -18,8 +18,9 @@ pub use euler::SemiImplicitEuler;
 pub use pendulum::{Pendulum, PendulumParams};
 pub use rk4::Rk4;
 
-use crate::cost::CostDerivatives;
-use ocp_core::{ControlBounds, DMatrix, DVector, Location, OcpError, Result, StateManifold, VectorState};
+use ocp_core::{
+    ControlBounds, CostDerivatives, DMatrix, DVector, Location, OcpError, Result, StateManifold, VectorState,
+};
 use std::any::Any;
 use std::sync::Arc;
 
@@ -34,16 +35,8 @@ pub struct DifferentialData {
     pub ax: DMatrix<f64>,
     /// `∂a/∂u`, `nv × nu`.
     pub au: DMatrix<f64>,
-    /// `∂ℓ/∂x`, size `nq + nv`.
-    pub lx: DVector<f64>,
-    /// `∂ℓ/∂u`.
-    pub lu: DVector<f64>,
-    /// `∂²ℓ/∂x²`.
-    pub lxx: DMatrix<f64>,
-    /// `∂²ℓ/∂x∂u`.
-    pub lxu: DMatrix<f64>,
-    /// `∂²ℓ/∂u²`.
-    pub luu: DMatrix<f64>,
+    /// The derivatives of `ℓ` (of the cost rate; `Lx` has size `nq + nv`).
+    pub l: CostDerivatives,
     /// Model-specific buffers (e.g. the datas of its cost sums).
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
 }
@@ -57,11 +50,7 @@ impl DifferentialData {
             a: DVector::zeros(nv),
             ax: DMatrix::zeros(nv, nx),
             au: DMatrix::zeros(nv, nu),
-            lx: DVector::zeros(nx),
-            lu: DVector::zeros(nu),
-            lxx: DMatrix::zeros(nx, nx),
-            lxu: DMatrix::zeros(nx, nu),
-            luu: DMatrix::zeros(nu, nu),
+            l: CostDerivatives::zeros(nx, nu),
             workspace: None,
         }
     }
@@ -69,17 +58,6 @@ impl DifferentialData {
     pub fn with_workspace<W: Any + Send + Sync>(mut self, w: W) -> Self {
         self.workspace = Some(Box::new(w));
         self
-    }
-    /// The cost-derivative blocks and the workspace, borrowed separately.
-    pub fn split_costs(&mut self) -> (CostDerivatives<'_>, &mut Option<Box<dyn Any + Send + Sync>>) {
-        let d = CostDerivatives {
-            lx: &mut self.lx,
-            lu: &mut self.lu,
-            lxx: &mut self.lxx,
-            lxu: &mut self.lxu,
-            luu: &mut self.luu,
-        };
-        (d, &mut self.workspace)
     }
 }
 
@@ -110,7 +88,7 @@ pub trait DifferentialActionModel: Send + Sync {
     fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]);
     /// `data.cost = ℓ_T(x)`.
     fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]);
-    /// `data.lx`, `data.lxx` of `ℓ_T` at `x`.
+    /// `data.l.lx`, `data.l.lxx` of `ℓ_T` at `x`.
     fn calc_diff_terminal(&self, data: &mut DifferentialData, x: &[f64]);
 }
 
@@ -147,45 +125,10 @@ impl IntegratorBase {
         xnext.as_mut_slice().copy_from_slice(x);
     }
 
-    /// `Lx, Lxx` of `ℓ_T` (no `dt`), evaluated in `diff`.
-    fn calc_diff_terminal(
-        &self,
-        diff: &mut DifferentialData,
-        lx: &mut DVector<f64>,
-        lxx: &mut DMatrix<f64>,
-        x: &[f64],
-    ) {
+    /// `Lx, Lxx` of `ℓ_T` (no `dt`) into `out`, evaluated in `diff`.
+    fn calc_diff_terminal(&self, diff: &mut DifferentialData, out: &mut CostDerivatives, x: &[f64]) {
         self.model.calc_diff_terminal(diff, x);
-        lx.copy_from(&diff.lx);
-        lxx.copy_from(&diff.lxx);
+        out.lx.copy_from(&diff.l.lx);
+        out.lxx.copy_from(&diff.l.lxx);
     }
 }
-
-/// `out• = dt · ℓ•` for every cost block (the discrete cost `dt·ℓ(x, u)`).
-fn write_scaled_cost_derivatives(diff: &DifferentialData, dt: f64, out: CostDerivatives<'_>) {
-    out.lx.copy_from(&diff.lx);
-    *out.lx *= dt;
-    out.lu.copy_from(&diff.lu);
-    *out.lu *= dt;
-    out.lxx.copy_from(&diff.lxx);
-    *out.lxx *= dt;
-    out.lxu.copy_from(&diff.lxu);
-    *out.lxu *= dt;
-    out.luu.copy_from(&diff.luu);
-    *out.luu *= dt;
-}
-
-/// The cost-derivative blocks of an action data, borrowed field by field (so the caller keeps
-/// its other fields, including the workspace, borrowable).
-macro_rules! cost_blocks {
-    ($data:expr) => {
-        $crate::cost::CostDerivatives {
-            lx: &mut $data.l.lx,
-            lu: &mut $data.l.lu,
-            lxx: &mut $data.l.lxx,
-            lxu: &mut $data.l.lxu,
-            luu: &mut $data.l.luu,
-        }
-    };
-}
-use cost_blocks;

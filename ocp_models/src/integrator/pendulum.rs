@@ -108,14 +108,12 @@ impl DifferentialActionModel for Pendulum {
     }
     fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
         data.ax[(0, 0)] = -(self.params.gravity / self.params.length) * x[0].cos();
-        let (mut out, ws) = data.split_costs();
-        self.costs.calc_diff(workspace::<StageCostsData>(ws), x, u, 1.0, &mut out);
+        self.costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
     fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
         data.cost = self.costs.calc_terminal(workspace::<StageCostsData>(&mut data.workspace), x);
     }
     fn calc_diff_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
-        let (mut out, ws) = data.split_costs();
-        self.costs.calc_diff_terminal(workspace::<StageCostsData>(ws), x, &mut out);
+        self.costs.calc_diff_terminal(workspace::<StageCostsData>(&mut data.workspace), x, &mut data.l);
     }
 }

@@ -1,6 +1,6 @@
 //! The classical fourth-order Runge–Kutta integrator.
 
-use super::{cost_blocks, write_scaled_cost_derivatives, DifferentialActionModel, DifferentialData, IntegratorBase};
+use super::{DifferentialActionModel, DifferentialData, IntegratorBase};
 use ocp_core::{workspace, ActionData, ActionModel, ControlBounds, DMatrix, DVector, Result, StateManifold};
 use std::sync::Arc;
 
@@ -147,7 +147,7 @@ impl ActionModel for Rk4 {
             data.fx.zip_apply(&ws.dk_x, |y, d| *y += w * d);
             data.fu.zip_apply(&ws.dk_u, |y, d| *y += w * d);
         }
-        write_scaled_cost_derivatives(&ws.stages[0], dt, cost_blocks!(data));
+        data.l.copy_scaled(&ws.stages[0].l, dt);
     }
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let ws = workspace::<Rk4Workspace>(&mut data.workspace);
@@ -155,6 +155,6 @@ impl ActionModel for Rk4 {
     }
     fn calc_diff_terminal(&self, data: &mut ActionData, x: &[f64]) {
         let ws = workspace::<Rk4Workspace>(&mut data.workspace);
-        self.base.calc_diff_terminal(&mut ws.stages[0], &mut data.l.lx, &mut data.l.lxx, x);
+        self.base.calc_diff_terminal(&mut ws.stages[0], &mut data.l, x);
     }
 }

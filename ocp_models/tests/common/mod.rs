@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use ocp_core::{check_action_model, check_terminal_model, ActionData, ActionModel, CheckOptions, StateManifold};
-use ocp_models::{Cost, CostData, CostDerivatives};
+use ocp_models::{Cost, CostData};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
@@ -75,9 +75,8 @@ impl ActionModel for CostModel {
         data.cost = self.cost.calc(ocp_core::workspace::<CostData>(&mut data.workspace), x, u);
     }
     fn calc_diff(&self, data: &mut ActionData, x: &[f64], u: &[f64]) {
-        let (mut out, ws) = CostDerivatives::split_action(data);
-        out.set_zero();
-        self.cost.calc_diff(ocp_core::workspace::<CostData>(ws), x, u, 1.0, &mut out);
+        data.l.set_zero();
+        self.cost.calc_diff(ocp_core::workspace::<CostData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
 }
 
