@@ -14,7 +14,7 @@
 //! | [`StageFactor`] | one node's `Q`, `Quu` factor and scratch | `factor.rs` |
 //! | [`KnotKernels`], [`KnotOutput`], [`NextValue`], [`StepImprovement`], [`StepFailure`] | the tuned backward step | `step.rs` |
 //! | [`FixedShape`] | a node shape compiled with constant sizes, registered by a client | `shapes.rs` |
-//! | [`reference`] | the plain nalgebra step: the specification and the tests' oracle | `reference.rs` |
+//! | [`reference`](mod@reference) | the plain nalgebra step: the specification and the tests' oracle | `reference.rs` |
 //! | `Q` products, gains, value function, box gains | the tuned step's kernels | `products.rs`, `gains.rs`, `value.rs`, `box_gains.rs` |
 //! | controls that drop out of a step | run-time decoupling | `coupled.rs` |
 //! | `u = ū − α·k − K·δx` | the forward step | `control.rs` |
