@@ -392,49 +392,6 @@ impl ShootingProblem {
         self.shifts += 1;
         Ok(())
     }
-    /// MPC shift in O(1) with a node prepared beforehand ([`Node::new`]); returns the dropped node
-    /// so its datas can be recycled.
-    pub fn circular_append_node(&mut self, node: Node) -> Result<Node> {
-        let k = self.horizon();
-        validate_node(&node, Location::Node(k - 1), self.nx, self.ndx)?;
-        let old = self.nodes.pop_front().expect("horizon is never empty");
-        self.nodes.push_back(node);
-        self.shifts += 1;
-        Ok(old)
-    }
-
-    /// Removes running node 0 and returns it (its datas can be recycled); the horizon shrinks by
-    /// one. Counts as a shift ([`Self::shifts`]). The last running node cannot be removed.
-    pub fn pop_front_node(&mut self) -> Result<Node> {
-        if self.nodes.len() <= 1 {
-            return Err(OcpError::EmptyHorizon);
-        }
-        let node = self.nodes.pop_front().expect("checked above");
-        self.shifts += 1;
-        Ok(node)
-    }
-    /// Appends a running node prepared beforehand ([`Node::new`]); the horizon grows by one.
-    pub fn push_back_node(&mut self, node: Node) -> Result<()> {
-        validate_node(&node, Location::Node(self.horizon()), self.nx, self.ndx)?;
-        self.nodes.push_back(node);
-        Ok(())
-    }
-    /// Removes the last running node and returns it. The last running node cannot be removed.
-    pub fn pop_back_node(&mut self) -> Result<Node> {
-        if self.nodes.len() <= 1 {
-            return Err(OcpError::EmptyHorizon);
-        }
-        Ok(self.nodes.pop_back().expect("checked above"))
-    }
-    /// Swaps running node `k` with a node prepared beforehand and returns the old one (O(1), no
-    /// allocation: the MPC way of replacing a node's model while recycling datas).
-    pub fn swap_node(&mut self, k: usize, node: Node) -> Result<Node> {
-        if k >= self.horizon() {
-            return Err(OcpError::NodeOutOfRange { index: k, horizon: self.horizon() });
-        }
-        validate_node(&node, Location::Node(k), self.nx, self.ndx)?;
-        Ok(std::mem::replace(&mut self.nodes[k], node))
-    }
 
     /// Inserts a running node prepared beforehand before node `k` (`k = T` appends); O(T) moves,
     /// no allocation within the horizon's capacity.

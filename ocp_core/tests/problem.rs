@@ -89,8 +89,6 @@ fn circular_append_shifts_in_place() {
     assert_eq!(pb.shifts(), 1);
     pb.circular_append(other.clone()).unwrap();
     assert!(Arc::ptr_eq(pb.running_model(3), &other));
-    let old = pb.circular_append_node(Node::new(other.clone())).unwrap();
-    assert!(Arc::ptr_eq(old.model(), &first));
     assert_eq!(pb.horizon(), 4);
     pb.replace_node(1, other.clone()).unwrap();
     pb.set_x0(&[1.0, 2.0]).unwrap();
@@ -155,29 +153,22 @@ fn bad_input_returns_typed_errors_with_clear_messages() {
 }
 
 #[test]
-fn nodes_can_be_popped_pushed_and_swapped_without_touching_others() {
+fn nodes_can_be_inserted_and_removed_without_touching_others() {
     let mut pb = problem(3);
     let other: Arc<dyn ActionModel> = Arc::new(Pendulumish { dt: 0.2, ..Pendulumish::new() });
-    let front = pb.pop_front_node().unwrap();
+    let front = pb.remove_node(0).unwrap();
     assert_eq!(pb.horizon(), 2);
-    assert_eq!(pb.shifts(), 1);
-    pb.push_back_node(Node::new(other.clone())).unwrap();
-    pb.push_back_node(front).unwrap();
+    pb.insert_node(2, Node::new(other.clone())).unwrap();
+    pb.insert_node(3, front).unwrap();
     assert_eq!(pb.horizon(), 4);
     assert!(Arc::ptr_eq(pb.running_model(2), &other));
-    let old = pb.swap_node(0, Node::new(other.clone())).unwrap();
-    assert!(!Arc::ptr_eq(old.model(), &other));
-    assert!(Arc::ptr_eq(pb.running_model(0), &other));
-    pb.pop_back_node().unwrap();
+    pb.remove_node(3).unwrap();
     assert_eq!(pb.horizon(), 3);
     let xs = pb.rollout_vec(&pb.zero_controls()).unwrap();
     assert_eq!(xs.len(), 4);
     // errors
-    assert_eq!(
-        pb.swap_node(9, Node::new(other.clone())).err().unwrap(),
-        OcpError::NodeOutOfRange { index: 9, horizon: 3 }
-    );
-    let e = pb.push_back_node(Node::new(Arc::new(WrongState))).unwrap_err();
+    assert_eq!(pb.remove_node(9).err().unwrap(), OcpError::NodeOutOfRange { index: 9, horizon: 3 });
+    let e = pb.insert_node(3, Node::new(Arc::new(WrongState))).unwrap_err();
     assert_eq!(e.to_string(), "state nx at running node 3 has size 3, expected 2");
     pb.insert_node(1, Node::new(other.clone())).unwrap();
     assert!(Arc::ptr_eq(pb.running_model(1), &other));
@@ -190,6 +181,4 @@ fn nodes_can_be_popped_pushed_and_swapped_without_touching_others() {
     );
     let mut one = problem(1);
     assert_eq!(one.remove_node(0).err().unwrap(), OcpError::EmptyHorizon);
-    assert_eq!(one.pop_front_node().err().unwrap(), OcpError::EmptyHorizon);
-    assert_eq!(one.pop_back_node().err().unwrap(), OcpError::EmptyHorizon);
 }

@@ -219,10 +219,8 @@ fn data_of_the_wrong_size_is_a_typed_error_wherever_a_node_enters() {
     assert!(is_shape(pb.replace_node(1, bad.clone()).unwrap_err()));
     assert!(is_shape(pb.replace_terminal(bad.clone()).unwrap_err()));
     assert!(is_shape(pb.circular_append(bad.clone()).unwrap_err()));
-    assert!(is_shape(pb.circular_append_node(Node::new(bad.clone())).err().unwrap()));
-    assert!(is_shape(pb.push_back_node(Node::new(bad.clone())).unwrap_err()));
     assert!(is_shape(pb.insert_node(0, Node::new(bad.clone())).unwrap_err()));
-    assert!(is_shape(pb.swap_node(2, Node::new(bad.clone())).err().unwrap()));
+    assert!(is_shape(pb.insert_node(3, Node::new(bad.clone())).unwrap_err()));
     // the problem is unchanged by the refused operations
     assert_eq!(pb.horizon(), 3);
     assert_eq!(pb.rollout_vec(&pb.zero_controls()).unwrap().len(), 4);

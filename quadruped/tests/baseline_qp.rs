@@ -43,7 +43,7 @@ fn check_solution(qp: &ConvexMpcQp, sc: &Scenario, sol: &QpSolution, tol: f64) {
             Integration::Implicit,
         );
         let mut next = [0.0; 12];
-        dyn_k.step(&sol.states[k], &sc.targets[k], qp.dt(), u, &mut next);
+        dyn_k.step(&sol.states[k], &sc.footholds[k], qp.dt(), u, &mut next);
         for j in 0..12 {
             let e = (next[j] - sol.states[k + 1][j]).abs();
             assert!(e <= tol, "node {k}: dynamics residual {e} on state {j}");

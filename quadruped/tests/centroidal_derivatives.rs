@@ -27,14 +27,21 @@ fn random_spec(r: &mut impl Rng, params: &CentroidalParams, terminal: bool) -> F
     let feet =
         params.shoulders.map(|[x, y]| [x + r.random_range(-spread..spread), y + r.random_range(-spread..spread)]);
     let heuristic = params.shoulders.map(|[x, y]| [x + r.random_range(-0.05..0.05), y + r.random_range(-0.05..0.05)]);
-    ForceNodeSpec { contacts, x_ref, feet, heuristic, dt: r.random_range(0.01..0.03), terminal }
+    ForceNodeSpec {
+        contacts,
+        x_ref,
+        footholds: feet,
+        heuristic_footholds: heuristic,
+        dt: r.random_range(0.01..0.03),
+        terminal,
+    }
 }
 
 fn random_point(r: &mut impl Rng, spec: &ForceNodeSpec, layout: ParamLayout) -> (Vec<f64>, Vec<f64>) {
     let mut y: Vec<f64> = (0..12).map(|_| r.random_range(-0.3..0.3)).collect();
     y[2] += 0.2;
     if layout.feet {
-        for f in spec.feet {
+        for f in spec.footholds {
             y.push(f[0] + r.random_range(-0.05..0.05));
             y.push(f[1] + r.random_range(-0.05..0.05));
         }
@@ -84,7 +91,7 @@ fn force_nodes_pass_the_derivative_checker_on_every_branch() {
             } else {
                 cone_inactive += 1
             }
-            let c = StateLayout(layout).foothold(i).map_or(spec.feet[i], |c| [y[c.start], y[c.start + 1]]);
+            let c = StateLayout(layout).foothold(i).map_or(spec.footholds[i], |c| [y[c.start], y[c.start + 1]]);
             let sh = ShoulderPenalty { weight: 1.0, d_lim: weights.d_lim, form: weights.shoulder_form };
             let (v, _, _) =
                 sh.eval(&Vector3::new(y[0], y[1], y[2]), &Vector3::new(y[3], y[4], y[5]), params.shoulders[i], c);
@@ -125,7 +132,7 @@ fn step_cost(r: &mut impl Rng, layout: ParamLayout, landing: Vec<usize>, speed: 
         state_weights: ForceWeights::default().state,
         x_ref: [0.1; 12],
         heuristic_weights: [0.3, 0.4],
-        heuristic: params.shoulders,
+        heuristic_footholds: params.shoulders,
         step_weights: [0.8, 0.6],
         landing,
         speed,
@@ -204,7 +211,8 @@ fn linear_model_is_affine_and_matches_paper_eq_6() {
     let dt = spec.dt;
     let iw = params.inverse_inertia_at_yaw(spec.x_ref[5]);
     for i in 0..4 {
-        let lever = Vector3::new(spec.feet[i][0] - spec.x_ref[0], spec.feet[i][1] - spec.x_ref[1], -spec.x_ref[2]);
+        let lever =
+            Vector3::new(spec.footholds[i][0] - spec.x_ref[0], spec.footholds[i][1] - spec.x_ref[1], -spec.x_ref[2]);
         let ang = iw * skew(&lever);
         for a in 0..3 {
             let s = if spec.contacts[i] { 1.0 } else { 0.0 };

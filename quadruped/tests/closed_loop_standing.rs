@@ -73,7 +73,7 @@ fn stand(v0: [f64; 18]) -> (f64, f64, f64) {
                 [p[0] - q[0], p[1] - q[1]]
             });
             refs.update(&state, BaseVelocity::new(0.0, 0.0, 0.0)).unwrap();
-            let targets = vec![feet; n + 1];
+            let footholds = vec![feet; n + 1];
             let input = MpcInput {
                 state,
                 feet,
@@ -81,7 +81,7 @@ fn stand(v0: [f64; 18]) -> (f64, f64, f64) {
                 foot_acceleration: [[0.0; 2]; 4],
                 gait: &gait,
                 references: refs.states(),
-                targets: &targets,
+                footholds: &footholds,
             };
             let out = mpc.solve(&input).unwrap();
             forces =

@@ -11,7 +11,7 @@ use quadruped::planning::*;
 struct Scenario {
     gait: Gait,
     refs: Vec<[f64; 12]>,
-    targets: Vec<[[f64; 2]; 4]>,
+    footholds: Vec<[[f64; 2]; 4]>,
     state: [f64; 12],
     feet: [[f64; 2]; 4],
 }
@@ -29,8 +29,8 @@ fn scenario(gait: Gait, state: [f64; 12], command: BaseVelocity, n: usize) -> Sc
         com_height: state[2],
     };
     let plan = planner.plan(&gait, &input).unwrap();
-    let targets = targets_from_plan(&plan, n, &feet);
-    Scenario { gait, refs: refs.states().to_vec(), targets, state, feet }
+    let footholds = footholds_from_plan(&plan, n, &feet);
+    Scenario { gait, refs: refs.states().to_vec(), footholds, state, feet }
 }
 
 fn standing_state(vx: f64, vy: f64) -> [f64; 12] {
@@ -50,7 +50,7 @@ fn run(kind: OcpKind, sc: &Scenario) -> (Mpc, MpcOutput) {
         foot_acceleration: [[0.0; 2]; 4],
         gait: &sc.gait,
         references: &sc.refs,
-        targets: &sc.targets,
+        footholds: &sc.footholds,
     };
     let out = mpc.solve(&input).unwrap();
     (mpc, out)
@@ -109,7 +109,7 @@ fn footstep_ocp_moves_footholds_toward_the_heuristic() {
         let swing: Vec<usize> = (0..4).filter(|&i| !sc.gait.contacts(0)[i]).collect();
         assert!(!swing.is_empty());
         for i in swing {
-            let target = sc.targets[0][i];
+            let target = sc.footholds[0][i];
             let d0 = ((sc.feet[i][0] - target[0]).powi(2) + (sc.feet[i][1] - target[1]).powi(2)).sqrt();
             let d1 = ((out.footholds[i][0] - target[0]).powi(2) + (out.footholds[i][1] - target[1]).powi(2)).sqrt();
             println!("{kind:?} foot {i}: initial distance {d0:.4} m → optimised {d1:.4} m");
@@ -171,7 +171,7 @@ fn shifting_in_place_matches_a_fresh_build_every_cycle() {
                 foot_acceleration: [[0.0; 2]; 4],
                 gait: &sc.gait,
                 references: &sc.refs,
-                targets: &sc.targets,
+                footholds: &sc.footholds,
             };
             let a = persistent.solve(&input).unwrap();
             assert_eq!(a.shifted, cycle > 0, "{kind:?} cycle {cycle}");

@@ -80,9 +80,9 @@ fn forward_velocity_moves_footholds_by_half_stance_time() {
     assert_vec(plan.next_touchdown(Foot::HL).unwrap(), [-0.19 + 0.016 + 0.003 + 0.032, 0.15005, 0.0], 1e-14);
     // The original's T = 0.64 gait: T_stance = 0.32 s, offset 0.16·v.
     let slow = Gait::walking_trot(0.64, 0.02).unwrap();
-    let targets = planner().nominal_targets(&slow, &input([0.3, -0.1, 0.0], [0.3, -0.1, 0.0], 0.0)).unwrap();
+    let footholds = planner().nominal_footholds(&slow, &input([0.3, -0.1, 0.0], [0.3, -0.1, 0.0], 0.0)).unwrap();
     for f in 0..4 {
-        assert_vec(targets[f], [SHOULDERS[f][0] + 0.048, SHOULDERS[f][1] - 0.016, 0.0], 1e-15);
+        assert_vec(footholds[f], [SHOULDERS[f][0] + 0.048, SHOULDERS[f][1] - 0.016, 0.0], 1e-15);
     }
 }
 
@@ -92,10 +92,10 @@ fn stance_time_rules() {
     let inp = input([0.2, 0.0, 0.0], [0.2, 0.0, 0.0], 0.0);
     let from_gait = FootstepParams { stance_time: StanceTime::FromGait, ..Default::default() };
     // Stance of each foot in the walking trot: 1 + 7 + 1 nodes = 0.18 s → offset 0.09 · 0.2.
-    let t = FootstepPlanner::new(from_gait).unwrap().nominal_targets(&gait, &inp).unwrap();
+    let t = FootstepPlanner::new(from_gait).unwrap().nominal_footholds(&gait, &inp).unwrap();
     assert_vec(t[1], [0.19 + 0.018, -0.15005, 0.0], 1e-15);
     let fixed = FootstepParams { stance_time: StanceTime::Fixed(0.32), ..Default::default() };
-    let t = FootstepPlanner::new(fixed).unwrap().nominal_targets(&gait, &inp).unwrap();
+    let t = FootstepPlanner::new(fixed).unwrap().nominal_footholds(&gait, &inp).unwrap();
     assert_vec(t[1], [0.19 + 0.032, -0.15005, 0.0], 1e-15);
 }
 
@@ -103,12 +103,12 @@ fn stance_time_rules() {
 fn offset_is_clipped_before_adding_the_shoulder() {
     let gait = Gait::walking_trot(0.32, 0.02).unwrap();
     // Raw offsets 0.08·3 = 0.24 and 0.08·(−2) = −0.16 are clipped to ±0.12 around the shoulder.
-    let t = planner().nominal_targets(&gait, &input([3.0, -2.0, 0.0], [3.0, -2.0, 0.0], 0.0)).unwrap();
+    let t = planner().nominal_footholds(&gait, &input([3.0, -2.0, 0.0], [3.0, -2.0, 0.0], 0.0)).unwrap();
     for f in 0..4 {
         assert_vec(t[f], [SHOULDERS[f][0] + 0.12, SHOULDERS[f][1] - 0.12, 0.0], 1e-15);
     }
     // Just below the clip nothing changes: 0.08 · 1.4 = 0.112.
-    let t = planner().nominal_targets(&gait, &input([1.4, 0.0, 0.0], [1.4, 0.0, 0.0], 0.0)).unwrap();
+    let t = planner().nominal_footholds(&gait, &input([1.4, 0.0, 0.0], [1.4, 0.0, 0.0], 0.0)).unwrap();
     assert_vec(t[2], [-0.19 + 0.112, 0.15005, 0.0], 1e-15);
 }
 
@@ -116,7 +116,7 @@ fn offset_is_clipped_before_adding_the_shoulder() {
 fn centrifugal_term() {
     let gait = Gait::walking_trot(0.32, 0.02).unwrap();
     let (vx, vy, wz, h) = (0.3, 0.1, 1.2, 0.2);
-    let t = planner().nominal_targets(&gait, &input([vx, vy, 0.0], [vx, vy, 0.0], wz)).unwrap();
+    let t = planner().nominal_footholds(&gait, &input([vx, vy, 0.0], [vx, vy, 0.0], wz)).unwrap();
     // v × ω = (vy·ωz, −vx·ωz, 0).
     let c = 0.5 * (h / 9.81_f64).sqrt();
     let expected = [0.19 + 0.08 * vx + c * vy * wz, -0.15005 + 0.08 * vy - c * vx * wz, 0.0];
@@ -128,7 +128,7 @@ fn turning_footholds_are_rotated_and_displaced() {
     let gait = Gait::walking_trot(0.32, 0.02).unwrap();
     let (vx, vy, wz) = (0.3, 0.1, 1.0);
     let inp = input([vx, vy, 0.0], [vx, vy, 0.0], wz);
-    let p = planner().nominal_targets(&gait, &inp).unwrap()[1];
+    let p = planner().nominal_footholds(&gait, &inp).unwrap()[1];
     let plan = planner().plan(&gait, &inp).unwrap();
     let t = 0.16;
     let th = wz * t;

@@ -5,6 +5,34 @@ use super::factor::{StageFactor, MAX_REGISTER_NU};
 use crate::kernels::{for_each_const, ldl4, solve_panels, solve_right_llt, solve_scalar, Arith};
 use ocp_core::cholesky::factor_in_place;
 
+/// `l ← Quu + shift·I` padded to `C × C` with the identity (lower triangle; `q` is the
+/// `nz × nz` Q-function Hessian with `Quu` in its last `nu` rows and columns).
+#[inline(always)]
+fn padded_quu<const C: usize>(l: &mut [f64], q: &[f64], shift: f64, ndx: usize, nu: usize) {
+    let nz = ndx + nu;
+    if nu == C {
+        // whole columns (the strict upper triangle is scratch for `ldl4` and unread by the
+        // panel solve): constant-length copies
+        for j in 0..C {
+            let src = &q[(ndx + j) * nz + ndx..(ndx + j) * nz + ndx + C];
+            l[j * C..(j + 1) * C].copy_from_slice(src);
+            l[j * C + j] += shift;
+        }
+        return;
+    }
+    for j in 0..C {
+        let col = &mut l[j * C..(j + 1) * C];
+        if j < nu {
+            col[j..nu].copy_from_slice(&q[(ndx + j) * nz + ndx + j..(ndx + j) * nz + nz]);
+            col[j] += shift;
+            col[nu..].iter_mut().for_each(|a| *a = 0.0);
+        } else {
+            col[j..].iter_mut().for_each(|a| *a = 0.0);
+            col[j] = 1.0;
+        }
+    }
+}
+
 /// Register-panel gains for `nu` padded to `C`: `LDLᵀ` of the padded `Quu + shift·I`, then
 /// each 4-row panel of `[Qxu; Quᵀ]·Quu⁻¹ = [K k]ᵀ` solved in registers and stored transposed
 /// (`K` is `nu × ndx`, column-major).
@@ -20,29 +48,7 @@ fn panel_gains<A: Arith, const C: usize>(
     let nz = ndx + nu;
     let q = f.q.as_slice();
     let l = &mut f.ldl.as_mut_slice()[..C * C];
-    if nu == C {
-        // whole columns (the strict upper triangle is scratch for `ldl4` and unread by the
-        // panel solve): constant-length copies
-        for j in 0..C {
-            let src = &q[(ndx + j) * nz + ndx..(ndx + j) * nz + ndx + C];
-            l[j * C..(j + 1) * C].copy_from_slice(src);
-            l[j * C + j] += shift;
-        }
-    }
-    for j in 0..C {
-        if nu == C {
-            break;
-        }
-        let col = &mut l[j * C..(j + 1) * C];
-        if j < nu {
-            col[j..nu].copy_from_slice(&q[(ndx + j) * nz + ndx + j..(ndx + j) * nz + nz]);
-            col[j] += shift;
-            col[nu..].iter_mut().for_each(|a| *a = 0.0);
-        } else {
-            col[j..].iter_mut().for_each(|a| *a = 0.0);
-            col[j] = 1.0;
-        }
-    }
+    padded_quu::<C>(l, q, shift, ndx, nu);
     if !ldl4::<A>(l, C) {
         return false;
     }

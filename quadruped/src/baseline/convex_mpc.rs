@@ -126,32 +126,36 @@ impl ConvexMpcQp {
     }
 
     /// Solves the QP on the MPC's input: node `k` has the gait's contacts at `k`, the reference
-    /// `input.references[k]` and the contact points `input.targets[k]`, `x̂ = input.state`
+    /// `input.references[k]` and the contact points `input.footholds[k]`, `x̂ = input.state`
     /// (exactly as [`crate::mpc::Mpc::solve`] builds the linear OCP).
     ///
     /// # Errors
-    /// [`QpError::InvalidInput`] for fewer than `n + 1` references or targets or non-finite data;
+    /// [`QpError::InvalidInput`] for fewer than `n + 1` references or footholds or non-finite data;
     /// [`QpError::Setup`] if clarabel rejects the data; [`QpError::NotSolved`] if it terminates
     /// without a solution (e.g. infeasible bounds).
     pub fn solve(&self, input: &MpcInput) -> Result<QpSolution, QpError> {
         let n = self.nodes;
-        if input.references.len() < n + 1 || input.targets.len() < n + 1 {
+        if input.references.len() < n + 1 || input.footholds.len() < n + 1 {
             return Err(QpError::InvalidInput(format!(
-                "the QP needs {} references and targets, got {} and {}",
+                "the QP needs {} references and footholds, got {} and {}",
                 n + 1,
                 input.references.len(),
-                input.targets.len()
+                input.footholds.len()
             )));
         }
         let finite = input.state.iter().all(|v| v.is_finite())
             && input.references[..=n].iter().flatten().all(|v| v.is_finite())
-            && input.targets[..=n].iter().flatten().flatten().all(|v| v.is_finite());
+            && input.footholds[..=n].iter().flatten().flatten().all(|v| v.is_finite());
         if !finite {
-            return Err(QpError::InvalidInput("state, references and targets must be finite".into()));
+            return Err(QpError::InvalidInput("state, references and footholds must be finite".into()));
         }
         let t0 = Instant::now();
         let nodes: Vec<QpNode> = (0..n)
-            .map(|k| QpNode { contacts: input.gait.contacts(k), x_ref: input.references[k], feet: input.targets[k] })
+            .map(|k| QpNode {
+                contacts: input.gait.contacts(k),
+                x_ref: input.references[k],
+                footholds: input.footholds[k],
+            })
             .collect();
         let qp = SparseQp::build(&self.params, &self.weights, self.dt, &input.state, &nodes, &input.references[n]);
         let tol = self.tolerance;

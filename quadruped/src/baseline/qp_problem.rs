@@ -14,7 +14,7 @@ pub(crate) struct QpNode {
     /// Reference state `x*_k` (its CoM is the lever-arm origin, its yaw orients `I_w`).
     pub x_ref: [f64; 12],
     /// Contact points `(c_x, c_y)` of the feet.
-    pub feet: [[f64; 2]; 4],
+    pub footholds: [[f64; 2]; 4],
 }
 
 /// The affine map `x⁺ = A x + B u + g` of one node, taken from [`CentroidalDynamics`] with
@@ -41,13 +41,13 @@ pub(crate) fn affine_step(params: &CentroidalParams, node: &QpNode, dt: f64) -> 
     let mut b = DMatrix::zeros(12, 12);
     dynamics.jacobians(
         &zero_x,
-        &node.feet,
+        &node.footholds,
         dt,
         &zero_u,
         StepJacobians { fx: &mut a, fu: &mut b, fp: None, feet_col: None, dt_col: None },
     );
     let mut g = [0.0; 12];
-    dynamics.step(&zero_x, &node.feet, dt, &zero_u, &mut g);
+    dynamics.step(&zero_x, &node.footholds, dt, &zero_u, &mut g);
     AffineStep { a, b, g }
 }
 

@@ -73,10 +73,11 @@ pub struct ForceNodeSpec {
     pub contacts: [bool; 4],
     /// Reference state `x*`.
     pub x_ref: [f64; 12],
-    /// Contact points when they are not parameters (and the starting guess otherwise).
-    pub feet: [[f64; 2]; 4],
+    /// Footholds (the contact points) when they are not parameters (and the starting guess
+    /// otherwise).
+    pub footholds: [[f64; 2]; 4],
     /// Heuristic footholds (footstep OCPs).
-    pub heuristic: [[f64; 2]; 4],
+    pub heuristic_footholds: [[f64; 2]; 4],
     /// Integration time when it is not a parameter.
     pub dt: f64,
     /// Terminal node: no force regularisation and no cone penalty.
@@ -186,7 +187,7 @@ impl ForceModel {
         if self.layout.feet {
             [[p[0], p[1]], [p[2], p[3]], [p[4], p[5]], [p[6], p[7]]]
         } else {
-            st.spec.feet
+            st.spec.footholds
         }
     }
     fn dt(&self, st: &NodeState, p: &[f64]) -> f64 {
@@ -254,7 +255,7 @@ impl ForceModel {
                     continue;
                 }
                 for a in 0..2 {
-                    let (w2, e) = (w.heuristic[a] * w.heuristic[a], p[2 * i + a] - st.spec.heuristic[i][a]);
+                    let (w2, e) = (w.heuristic[a] * w.heuristic[a], p[2 * i + a] - st.spec.heuristic_footholds[i][a]);
                     total += 0.5 * w2 * e * e;
                     if let Some(d) = d.as_deref_mut() {
                         d.lp[2 * i + a] += w2 * e;

@@ -23,7 +23,7 @@ pub struct StepCost {
     /// Heuristic weights (x, y).
     pub heuristic_weights: [f64; 2],
     /// Heuristic footholds.
-    pub heuristic: [[f64; 2]; 4],
+    pub heuristic_footholds: [[f64; 2]; 4],
     /// Step-length weights (x, y).
     pub step_weights: [f64; 2],
     /// The landing feet, in control order.
@@ -39,7 +39,7 @@ impl StepCost {
         let mut v = state_tracking(&self.state_weights, &self.x_ref, x, 1.0, None, d.as_deref_mut());
         for i in 0..4 {
             for a in 0..2 {
-                let (w2, e) = (self.heuristic_weights[a].powi(2), p[2 * i + a] - self.heuristic[i][a]);
+                let (w2, e) = (self.heuristic_weights[a].powi(2), p[2 * i + a] - self.heuristic_footholds[i][a]);
                 v += 0.5 * w2 * e * e;
                 if let Some(d) = d.as_deref_mut() {
                     d.lp[2 * i + a] += w2 * e;

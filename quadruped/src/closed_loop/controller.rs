@@ -6,7 +6,7 @@ use super::error::{ControlError, LoopError};
 use super::gait_clock::GaitClock;
 use super::metrics::Timings;
 use super::state::centroidal_state;
-use crate::mpc::{targets_from_plan, Mpc, MpcInput};
+use crate::mpc::{footholds_from_plan, Mpc, MpcInput};
 use crate::planning::{
     Foot, FootstepInput, FootstepParams, FootstepPlanner, Gait, ReferenceParams, ReferenceTrajectory, VelocityCommand,
 };
@@ -200,7 +200,7 @@ impl LocomotionController {
         )?;
         let n = self.mpc.settings().nodes;
         let dt = self.mpc.settings().dt;
-        let targets = targets_from_plan(&plan, n, &feet_l);
+        let footholds = footholds_from_plan(&plan, n, &feet_l);
         // a foot already flying continues its swing trajectory: its velocity and acceleration
         // (real time) in L, for the Δt OCP's speed penalty; zero for one lifting off now
         let swing_ref = self.swings.references();
@@ -220,7 +220,7 @@ impl LocomotionController {
             foot_acceleration,
             gait: &self.gait,
             references: self.references.states(),
-            targets: &targets,
+            footholds: &footholds,
         })?;
         self.timings.add_mpc(t0.elapsed().as_secs_f64() * 1e3);
         if let Some(d) = out.phase_dt {

@@ -31,7 +31,7 @@ pub struct MpcInput<'a> {
     pub references: &'a [[f64; 12]],
     /// Foothold of every foot at every node `0 ..= n` (stance: where it stands; swing: where it
     /// will land), e.g. from the footstep heuristic.
-    pub targets: &'a [[[f64; 2]; 4]],
+    pub footholds: &'a [[[f64; 2]; 4]],
 }
 
 /// What the MPC returns.
@@ -50,7 +50,7 @@ pub struct MpcOutput {
     /// Predicted centroidal states at the force nodes `0 ..= n`.
     pub predicted: Vec<[f64; 12]>,
     /// Footholds after the optimisation: the next landing position of each foot (footstep and
-    /// Δt OCPs; the targets otherwise).
+    /// Δt OCPs; the footholds otherwise).
     pub footholds: [[f64; 2]; 4],
     /// Optimised integration time of the current phase (Δt OCP).
     pub phase_dt: Option<f64>,
@@ -128,8 +128,8 @@ impl Mpc {
         ForceNodeSpec {
             contacts: input.gait.contacts(k),
             x_ref: input.references[k],
-            feet: input.targets[k],
-            heuristic: input.targets[k],
+            footholds: input.footholds[k],
+            heuristic_footholds: input.footholds[k],
             dt: self.settings.dt,
             terminal,
         }
@@ -174,7 +174,7 @@ impl Mpc {
                     state_weights: s.weights.state,
                     x_ref: input.references[*k],
                     heuristic_weights: s.step_heuristic_weights,
-                    heuristic: input.targets[*k],
+                    heuristic_footholds: input.footholds[*k],
                     step_weights: s.step_weights,
                     landing,
                     speed,
@@ -212,7 +212,7 @@ impl Mpc {
             NodeKind::Step(k, mask) => problem.update_model(j, |n: &mut ParameterUpdateNode| {
                 n.update_cost(at, |c: &mut StepCost| {
                     c.x_ref = input.references[*k];
-                    c.heuristic = input.targets[*k];
+                    c.heuristic_footholds = input.footholds[*k];
                     let mut l = 0;
                     for i in 0..4 {
                         if mask[i] {
@@ -348,12 +348,12 @@ impl Mpc {
     /// start, without solving; returns whether it was shifted in place.
     pub fn prepare(&mut self, input: &MpcInput) -> Result<bool, OcpError> {
         let n = self.settings.nodes;
-        if input.references.len() < n + 1 || input.targets.len() < n + 1 {
+        if input.references.len() < n + 1 || input.footholds.len() < n + 1 {
             return Err(OcpError::InvalidArgument(format!(
-                "the MPC needs {} references and targets, got {} and {}",
+                "the MPC needs {} references and footholds, got {} and {}",
                 n + 1,
                 input.references.len(),
-                input.targets.len()
+                input.footholds.len()
             )));
         }
         let mut layout = std::mem::take(&mut self.layout);
@@ -412,7 +412,7 @@ impl Mpc {
         let mut x = [0.0; 12];
         x.copy_from_slice(&xs[layout.len()].as_slice()[sl.base()]);
         predicted.push(x);
-        let mut footholds = input.targets[0];
+        let mut footholds = input.footholds[0];
         for i in 0..4 {
             if let Some(c) = sl.foothold(i) {
                 // the foothold held after the first step node moving this foot, else the current one

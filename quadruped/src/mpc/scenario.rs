@@ -1,5 +1,5 @@
 //! Open-loop scenarios of the paper's benchmarks: a robot at the reference height moving at the
-//! commanded velocity, feet under the shoulders, with the gait, references and foothold targets
+//! commanded velocity, feet under the shoulders, with the gait, references and footholds
 //! of the horizon.
 
 use super::controller::MpcInput;
@@ -32,8 +32,8 @@ pub struct Scenario {
     pub gait: Gait,
     /// Reference states `0 ..= n`.
     pub references: Vec<[f64; 12]>,
-    /// Foothold targets `0 ..= n`.
-    pub targets: Vec<[[f64; 2]; 4]>,
+    /// Foothold footholds `0 ..= n`.
+    pub footholds: Vec<[[f64; 2]; 4]>,
     /// Current centroidal state.
     pub state: [f64; 12],
     /// Current foot positions.
@@ -69,8 +69,8 @@ impl Scenario {
             com_height: state[2],
         };
         let plan = planner.plan(&gait, &input)?;
-        let targets = super::targets::targets_from_plan(&plan, n, &NOMINAL_FEET);
-        Ok(Self { command, gait, references: refs.states().to_vec(), targets, state, feet: NOMINAL_FEET })
+        let footholds = super::footholds::footholds_from_plan(&plan, n, &NOMINAL_FEET);
+        Ok(Self { command, gait, references: refs.states().to_vec(), footholds, state, feet: NOMINAL_FEET })
     }
     /// The paper's Table I setup: trot of period 0.32 s on 16 nodes of 0.02 s at `vx`.
     pub fn table_one(vx: f64) -> Result<Self, ScenarioError> {
@@ -85,7 +85,7 @@ impl Scenario {
             foot_acceleration: [[0.0; 2]; 4],
             gait: &self.gait,
             references: &self.references,
-            targets: &self.targets,
+            footholds: &self.footholds,
         }
     }
 }

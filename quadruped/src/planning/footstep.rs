@@ -146,12 +146,12 @@ impl FootstepPlanner {
     ///
     /// # Errors
     /// Non-finite or negative-height inputs ([`FootstepError`]).
-    pub fn nominal_targets(&self, gait: &Gait, input: &FootstepInput) -> Result<[Vector3<f64>; 4], FootstepError> {
+    pub fn nominal_footholds(&self, gait: &Gait, input: &FootstepInput) -> Result<[Vector3<f64>; 4], FootstepError> {
         input.validate()?;
-        Ok(self.targets_unchecked(gait, input))
+        Ok(self.footholds_unchecked(gait, input))
     }
 
-    fn targets_unchecked(&self, gait: &Gait, input: &FootstepInput) -> [Vector3<f64>; 4] {
+    fn footholds_unchecked(&self, gait: &Gait, input: &FootstepInput) -> [Vector3<f64>; 4] {
         let p = &self.params;
         let v = input.velocity;
         let cross = v.cross(&input.angular_velocity_ref);
@@ -176,7 +176,7 @@ impl FootstepPlanner {
     /// - phase 0: stance feet keep their current positions `input.feet`; swing feet have none;
     /// - phase `i ≥ 1`, starting at `t_i = dt · Σ_{j<i} nodes_j`: a foot in stance in phases `i−1`
     ///   and `i` keeps its foothold; a foot that lands (swing in `i−1`, stance in `i`) gets
-    ///   `R_z(ω t_i)·p + (dx(t_i), dy(t_i), 0)` with `p` from [`FootstepPlanner::nominal_targets`],
+    ///   `R_z(ω t_i)·p + (dx(t_i), dy(t_i), 0)` with `p` from [`FootstepPlanner::nominal_footholds`],
     ///   `ω = ω_ref,z` and `(dx, dy)` = [`yaw_rate_displacement`] of the *current* velocity `v`;
     ///   swing feet have none.
     ///
@@ -194,7 +194,7 @@ impl FootstepPlanner {
     ) -> Result<(), FootstepError> {
         out.clear();
         input.validate()?;
-        let targets = self.targets_unchecked(gait, input);
+        let footholds = self.footholds_unchecked(gait, input);
         let omega = input.angular_velocity_ref.z;
         let (vx, vy) = (input.velocity.x, input.velocity.y);
         let mut start_node = 0;
@@ -214,7 +214,7 @@ impl FootstepPlanner {
                     planned.touchdown = std::array::from_fn(lands);
                     planned.footholds = std::array::from_fn(|f| {
                         if lands(f) {
-                            let p = targets[f];
+                            let p = footholds[f];
                             Some(Vector3::new(c * p.x - s * p.y + dx, s * p.x + c * p.y + dy, p.z))
                         } else if phase.stance[f] {
                             prev.footholds[f]

@@ -1,11 +1,11 @@
-//! Per-node foothold targets of the MPC from the footstep planner's plan.
+//! Per-node footholds of the MPC from the footstep planner's plan.
 
 use crate::planning::{Foot, FootholdPlan};
 
-/// `targets[k][i]`, `k = 0 ..= n`: where foot `i` stands at node `k` if it is in stance then, else
+/// `footholds[k][i]`, `k = 0 ..= n`: where foot `i` stands at node `k` if it is in stance then, else
 /// where it lands next (the first later phase in which it is in stance); the current position
 /// when the plan says nothing.
-pub fn targets_from_plan(plan: &FootholdPlan, n: usize, feet: &[[f64; 2]; 4]) -> Vec<[[f64; 2]; 4]> {
+pub fn footholds_from_plan(plan: &FootholdPlan, n: usize, feet: &[[f64; 2]; 4]) -> Vec<[[f64; 2]; 4]> {
     (0..=n)
         .map(|k| {
             let mut t = *feet;
