@@ -38,12 +38,13 @@ impl CostDerivatives {
         }
     }
     /// Sets every block to zero (before accumulating several cost terms).
+    /// (On the slices: `memset`, where nalgebra's `fill` goes element by element.)
     pub fn set_zero(&mut self) {
-        self.lx.fill(0.0);
-        self.lu.fill(0.0);
-        self.lxx.fill(0.0);
-        self.lxu.fill(0.0);
-        self.luu.fill(0.0);
+        self.lx.as_mut_slice().fill(0.0);
+        self.lu.as_mut_slice().fill(0.0);
+        self.lxx.as_mut_slice().fill(0.0);
+        self.lxu.as_mut_slice().fill(0.0);
+        self.luu.as_mut_slice().fill(0.0);
     }
     /// `self ← s · other`, block by block (the same shapes): the derivatives of `s·ℓ`.
     pub fn copy_scaled(&mut self, other: &Self, s: f64) {

@@ -113,9 +113,9 @@ impl ParametricData {
     /// that accumulate several cost terms.
     pub fn clear_cost_derivatives(&mut self) {
         self.l.set_zero();
-        self.lp.fill(0.0);
+        self.lp.as_mut_slice().fill(0.0);
         for m in [&mut self.lxp, &mut self.lpp, &mut self.lpu] {
-            m.fill(0.0);
+            m.as_mut_slice().fill(0.0);
         }
     }
     /// Writes the cost derivatives with respect to `y = (x, p)` and `u` into `out` (sized for
