@@ -33,12 +33,14 @@ pub(crate) fn add_hessian_block(
     match (ba, bb) {
         (Zero, _) | (_, Zero) => {}
         (Identity, Identity) if diagonal => {
-            for i in 0..h.nrows() {
-                h[(i, i)] += w * arr[(i, i)];
+            let n = h.nrows();
+            let (hs, a) = (h.as_mut_slice(), arr.as_slice());
+            for i in 0..n {
+                hs[i * (n + 1)] += w * a[i * (n + 1)];
             }
         }
         (Identity, Identity) => {
-            for (hij, aij) in h.iter_mut().zip(arr.iter()) {
+            for (hij, aij) in h.as_mut_slice().iter_mut().zip(arr.as_slice()) {
                 *hij += w * aij;
             }
         }
@@ -47,9 +49,12 @@ pub(crate) fn add_hessian_block(
             let s: &DMatrix<f64> = match bb {
                 Identity => arr,
                 _ if diagonal => {
-                    for j in 0..rb.ncols() {
-                        for i in 0..rb.nrows() {
-                            scratch[(i, j)] = arr[(i, i)] * rb[(i, j)];
+                    let nr = rb.nrows();
+                    assert_eq!(scratch.shape(), rb.shape(), "the scratch block is A·Rb");
+                    let (sc, a, r) = (scratch.as_mut_slice(), arr.as_slice(), rb.as_slice());
+                    for (sj, rj) in sc.chunks_exact_mut(nr).zip(r.chunks_exact(nr)) {
+                        for i in 0..nr {
+                            sj[i] = a[i * (nr + 1)] * rj[i];
                         }
                     }
                     scratch
@@ -62,7 +67,7 @@ pub(crate) fn add_hessian_block(
             if ba == General {
                 h.gemm_tr(w, ra, s, 1.0);
             } else {
-                for (hij, sij) in h.iter_mut().zip(s.iter()) {
+                for (hij, sij) in h.as_mut_slice().iter_mut().zip(s.as_slice()) {
                     *hij += w * sij;
                 }
             }

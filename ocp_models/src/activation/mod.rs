@@ -42,8 +42,10 @@ pub trait Activation: Send + Sync + Debug {
 
 /// Writes the diagonal Hessian `diag(d(i))` into `arr` (shared by the separable activations).
 pub(crate) fn write_diagonal(arr: &mut DMatrix<f64>, d: impl Fn(usize) -> f64) {
-    arr.fill(0.0);
-    for i in 0..arr.nrows() {
-        arr[(i, i)] = d(i);
+    let n = arr.nrows();
+    let a = arr.as_mut_slice();
+    a.fill(0.0);
+    for i in 0..n {
+        a[i * (n + 1)] = d(i);
     }
 }

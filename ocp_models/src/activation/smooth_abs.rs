@@ -45,7 +45,7 @@ impl Activation for SmoothAbsActivation {
         r.iter().map(|a| (a * a + self.eps).sqrt()).sum()
     }
     fn calc_diff(&self, r: &[f64], ar: &mut DVector<f64>, arr: &mut DMatrix<f64>) {
-        for (a, ri) in ar.iter_mut().zip(r) {
+        for (a, ri) in ar.as_mut_slice().iter_mut().zip(r) {
             *a = ri / (ri * ri + self.eps).sqrt();
         }
         write_diagonal(arr, |i| {

@@ -33,12 +33,13 @@ impl Activation for WeightedQuadraticActivation {
         self.w.len()
     }
     fn calc(&self, r: &[f64]) -> f64 {
-        0.5 * r.iter().zip(self.w.iter()).map(|(a, w)| w * a * a).sum::<f64>()
+        0.5 * r.iter().zip(self.w.as_slice()).map(|(a, w)| w * a * a).sum::<f64>()
     }
     fn calc_diff(&self, r: &[f64], ar: &mut DVector<f64>, arr: &mut DMatrix<f64>) {
-        for ((a, ri), wi) in ar.iter_mut().zip(r).zip(self.w.iter()) {
+        let w = self.w.as_slice();
+        for ((a, ri), wi) in ar.as_mut_slice().iter_mut().zip(r).zip(w) {
             *a = wi * ri;
         }
-        write_diagonal(arr, |i| self.w[i]);
+        write_diagonal(arr, |i| w[i]);
     }
 }

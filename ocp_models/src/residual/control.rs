@@ -51,7 +51,7 @@ impl Residual for ControlResidual {
         d
     }
     fn calc(&self, data: &mut ResidualData, _x: &[f64], u: &[f64]) {
-        for ((r, a), b) in data.r.iter_mut().zip(u).zip(self.uref.iter()) {
+        for ((r, a), b) in data.r.as_mut_slice().iter_mut().zip(u).zip(self.uref.as_slice()) {
             *r = a - b;
         }
     }
