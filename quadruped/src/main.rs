@@ -30,6 +30,23 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Subcommand)]
+enum RegionAction {
+    /// Joins the part files of a sharded sweep (all N of them, any order) into the CSVs, PNGs and
+    /// counts of the unsharded run.
+    Merge {
+        /// The part files, region.part-K-of-N.jsonl.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out/region")]
+        out: PathBuf,
+        /// Print `[{"ocp", "plane", "grid", "viable", "total"}]` instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum OcpArg {
     Linear,
@@ -140,7 +157,12 @@ enum Command {
     },
     /// Figs. 3–4: the viable operating region over a grid of velocity commands (parallel runs);
     /// writes region_vx-vy.csv and .png, region_vx-wz.csv and .png (the planes chosen) to --out.
+    /// With --shard K/N, runs one deterministic part and writes it as region.part-K-of-N.jsonl;
+    /// `region merge` joins the parts into the files of the unsharded run, byte for byte.
+    #[command(args_conflicts_with_subcommands = true)]
     Region {
+        #[command(subcommand)]
+        action: Option<RegionAction>,
         /// Which plane of commands.
         #[arg(long, value_enum, default_value = "both")]
         plane: PlaneArg,
@@ -156,6 +178,10 @@ enum Command {
         /// Print `[{"ocp", "plane", "grid", "viable", "total"}]` instead of text.
         #[arg(long)]
         json: bool,
+        /// Run only part K of N (1 ≤ K ≤ N) of the sweep: the cells whose index in the sweep's
+        /// order is K − 1 modulo N.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// Figs. 5–6: a lateral push while trotting in place; plots of base angles, velocities and the
     /// stance diagram, and the largest push each controller survives (bisection).
@@ -199,7 +225,12 @@ fn run(cli: Cli) -> Res {
         }
         Command::Bench { ocp, trials, json } => run_bench(ocp, trials, json),
         Command::QpCompare { vx, json } => run_qp_compare(vx, json),
-        Command::Region { plane, ocp, grid, out, json } => run_region(plane, ocp, grid, out, json, progress),
+        Command::Region { action: Some(RegionAction::Merge { parts, out, json }), .. } => {
+            run_region_merge(&parts, out, json)
+        }
+        Command::Region { action: None, plane, ocp, grid, out, json, shard } => {
+            run_region(plane, ocp, grid, out, json, shard.as_deref(), progress)
+        }
         Command::Perturb { ocp, force, duration, out, json } => run_perturb(ocp, force, duration, out, json, progress),
         Command::Study { out, quick } => {
             use quadruped::cli::study::{study, StudyOptions};
@@ -325,9 +356,17 @@ fn run_qp_compare(vx: f64, json: bool) -> Res {
     Ok(())
 }
 
-fn run_region(plane: PlaneArg, ocp: OcpArg, grid: u64, out: PathBuf, json: bool, progress: bool) -> Res {
-    use quadruped::cli::region::{region, RegionOptions};
-    use quadruped::study::{Plane, RegionSettings};
+fn run_region(
+    plane: PlaneArg,
+    ocp: OcpArg,
+    grid: u64,
+    out: PathBuf,
+    json: bool,
+    shard: Option<&str>,
+    progress: bool,
+) -> Res {
+    use quadruped::cli::region::{region, region_shard, RegionOptions};
+    use quadruped::study::{Plane, RegionSettings, Shard};
     let planes = match plane {
         PlaneArg::VxVy => vec![Plane::VxVy],
         PlaneArg::VxWz => vec![Plane::VxWz],
@@ -335,6 +374,11 @@ fn run_region(plane: PlaneArg, ocp: OcpArg, grid: u64, out: PathBuf, json: bool,
     };
     let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
     let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
+    if let Some(shard) = shard {
+        let file = region_shard(&opts, Shard::parse(shard)?, progress)?;
+        say!("part: {}", file.display());
+        return Ok(());
+    }
     let r = region(&opts, progress)?;
     if json {
         say!("{}", serde_json::to_string(&r.counts)?);
@@ -350,6 +394,20 @@ fn run_region(plane: PlaneArg, ocp: OcpArg, grid: u64, out: PathBuf, json: bool,
             files.map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
         };
         say!("cells: {}; plots: {}", list("csv"), list("png"));
+    }
+    Ok(())
+}
+
+fn run_region_merge(parts: &[PathBuf], out: PathBuf, json: bool) -> Res {
+    let r = quadruped::cli::region::region_merge(parts, &out)?;
+    if json {
+        say!("{}", serde_json::to_string(&r.counts)?);
+    } else {
+        for c in &r.counts {
+            say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
+        }
+        let files = r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>();
+        say!("files: {}", files.join(", "));
     }
     Ok(())
 }
