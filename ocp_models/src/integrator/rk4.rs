@@ -116,13 +116,13 @@ impl ActionModel for Rk4 {
         let ws = workspace::<Rk4Workspace>(&mut data.workspace);
         let (nv, dt, c) = (self.base.model.nv(), self.base.dt, self.c());
         data.fx.fill_with_identity();
-        data.fu.fill(0.0);
+        data.fu.as_mut_slice().fill(0.0);
         for s in 0..4 {
             let st = &mut ws.stages[s];
             self.base.model.calc_diff(st, ws.ys[s].as_slice(), u);
             if s == 0 {
                 // ∂k₁/∂x = J₁, ∂k₁/∂u = G₁.
-                ws.dk_x.fill(0.0);
+                ws.dk_x.as_mut_slice().fill(0.0);
                 ws.dk_x.view_mut((0, nv), (nv, nv)).fill_with_identity();
                 ws.dk_x.rows_mut(nv, nv).copy_from(&st.ax);
                 ws.dk_u.rows_mut(0, nv).fill(0.0);

@@ -26,7 +26,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
         }
     }
     let m = &mut data.mass_matrix;
-    m.fill(0.0);
+    m.as_mut_slice().fill(0.0);
     for i in (1..nb).rev() {
         let iv = model.bodies[i].idx_v;
         let mut f = data.ic[i].mul_motion(&joint_motion(model, i));

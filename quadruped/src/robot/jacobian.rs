@@ -27,7 +27,7 @@ pub fn frame_jacobian_into(
     if out.nrows() != 6 || out.ncols() != model.nv {
         return Err(RobotError::WrongSize { what: "jacobian (6 x nv)", expected: 6 * model.nv, got: out.len() });
     }
-    out.fill(0.0);
+    out.as_mut_slice().fill(0.0);
     let of = &data.o_m_f[frame];
     let p = of.translation;
     let rt = of.rotation.transpose();
