@@ -4,7 +4,7 @@
 //! solvers' kernels run it with AVX2 + FMA; [`Plain`](crate::simd::Plain) gives separate
 //! multiplies and adds.
 
-use crate::simd::Arith;
+use crate::simd::{axpy, Arith};
 use std::fmt;
 
 /// A pivot `d_j = A_jj − Σ_{k<j} L_jk²` that is not positive (or not finite): the matrix is not
@@ -24,24 +24,6 @@ impl fmt::Display for NotPositiveDefinite {
 }
 
 impl std::error::Error for NotPositiveDefinite {}
-
-/// `y ← y + a·x` over `min(len)` entries, four lanes at a time.
-#[inline(always)]
-fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
-    let n = y.len().min(x.len());
-    let (y, x) = (&mut y[..n], &x[..n]);
-    let s = A::splat(a);
-    let mut i = 0;
-    while i + 4 <= n {
-        let r = A::fmadd(s, A::load(&x[i..]), A::load(&y[i..]));
-        A::store(&mut y[i..], r);
-        i += 4;
-    }
-    while i < n {
-        y[i] = A::madd(a, x[i], y[i]);
-        i += 1;
-    }
-}
 
 /// Factors the symmetric positive-definite `n × n` matrix in `l` (column-major; only its lower
 /// triangle is read) in place: on success the lower triangle holds `L` with `A = L·Lᵀ`, the strict

@@ -345,3 +345,21 @@ impl Arith for Plain {
         r.iter().enumerate().fold(0, |bits, (t, x)| bits | (((*x != 0.0) as u64) << t))
     }
 }
+
+/// `y += a·x` over `min(len)` entries, 4 lanes at a time (the kernels' and the Cholesky's
+/// column update).
+#[inline(always)]
+pub fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
+    let n = y.len().min(x.len());
+    let s = A::splat(a);
+    let mut i = 0;
+    while i + 4 <= n {
+        let r = A::fmadd(s, A::load(&x[i..]), A::load(&y[i..]));
+        A::store(&mut y[i..], r);
+        i += 4;
+    }
+    while i < n {
+        y[i] = A::madd(a, x[i], y[i]);
+        i += 1;
+    }
+}

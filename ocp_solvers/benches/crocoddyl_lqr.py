@@ -16,28 +16,14 @@ import time
 
 import crocoddyl
 import numpy as np
+from crocoddyl_sweep import lqr_problem as random_lqr  # the sweep's construction, one size
 
 NX = NU = 12
 T = 16
 
 
 def lqr_problem():
-    rng = np.random.default_rng(42)
-
-    def g(r, c):
-        return rng.uniform(-1.0, 1.0, (r, c))
-
-    a = 0.95 * np.eye(NX) + g(NX, NX) * 0.1 / np.sqrt(NX)
-    b = g(NX, NU)
-    gq = g(NX, NX)
-    q = np.eye(NX) + gq.T @ gq / NX
-    gr = g(NU, NU)
-    r = np.eye(NU) + gr.T @ gr / NU
-    n = g(NX, NU) * 0.1 / np.sqrt(NX * NU)
-    f, qv, rv = 0.1 * g(NX, 1)[:, 0], g(NX, 1)[:, 0], g(NU, 1)[:, 0]
-    model = crocoddyl.ActionModelLQR(a, b, (q + q.T) / 2, (r + r.T) / 2, n, f, qv, rv)
-    x0 = np.array([((i * 7) % 5) - 2.0 for i in range(NX)])
-    problem = crocoddyl.ShootingProblem(x0, [model] * T, model)
+    problem, x0, _ = random_lqr(NX, NU, T)
     problem.nthreads = 1  # the wheel defaults to 2 OpenMP threads
     return problem, x0
 

@@ -5,7 +5,7 @@
 //!
 //! All matrices are column-major slices: entry `(i, j)` of an `r × c` matrix is `m[j·r + i]`.
 
-pub(crate) use ocp_core::simd::{fma_available, Arith, Fused, Plain};
+pub(crate) use ocp_core::simd::{axpy, fma_available, Arith, Fused, Plain};
 
 mod gemm;
 use gemm::extent;
@@ -27,23 +27,6 @@ pub(crate) fn symmetrize_from_lower(m: &mut nalgebra::DMatrix<f64>) {
         for i in j + 1..n {
             m[(j, i)] = m[(i, j)];
         }
-    }
-}
-
-/// `y += a·x`, 4 lanes at a time.
-#[inline(always)]
-pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
-    let n = y.len().min(x.len());
-    let s = A::splat(a);
-    let mut i = 0;
-    while i + 4 <= n {
-        let r = A::fmadd(s, A::load(&x[i..]), A::load(&y[i..]));
-        A::store(&mut y[i..], r);
-        i += 4;
-    }
-    while i < n {
-        y[i] = A::madd(a, x[i], y[i]);
-        i += 1;
     }
 }
 
