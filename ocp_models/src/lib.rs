@@ -16,6 +16,7 @@
 //! | costs, `ℓ = a(r(x, u))`, accumulated into an [`ocp_core::CostDerivatives`] | `cost.rs` | [`Cost`], [`CostData`], [`ResidualCost`] |
 //! | the Gauss–Newton products `Rᵀa_r`, `RaᵀA_rr Rb` of a residual cost | `gauss_newton.rs` | |
 //! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
+//! | rigid-body kinematics and dynamics of kinematic trees (FK, Jacobians, RNEA, CRBA, CoM, centroidal momentum) | `multibody/` | [`multibody::Model`], [`multibody::ModelBuilder`], [`multibody::Data`] |
 //! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
 //!
 //! Building a model from costs: put [`ResidualCost`]s in a [`CostSum`] (running) and another
@@ -41,6 +42,7 @@ pub mod cost_sum;
 mod gauss_newton;
 pub mod integrator;
 pub mod lqr;
+pub mod multibody;
 pub mod numdiff;
 pub mod residual;
 pub mod unicycle;

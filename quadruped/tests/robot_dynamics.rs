@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use quadruped::robot::{
     centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into, crba, forward_dynamics,
     generalized_gravity, integrate, kinetic_energy, nonlinear_effects, potential_energy, rnea, solo12, Data, Model,
-    RobotError,
+    MultibodyError,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -82,7 +82,7 @@ fn generalized_gravity_holds_the_weight() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let (q, _) = random_state(&model, &mut rng);
     let g = generalized_gravity(&model, &mut data, &q).unwrap().clone();
-    let r = quadruped::robot::base_placement(&model, &q).unwrap().rotation;
+    let r = quadruped::robot::root_placement(&model, &q).unwrap().rotation;
     let f = Vector3::new(g[0], g[1], g[2]);
     let expect = r.transpose() * Vector3::new(0.0, 0.0, model.total_mass() * 9.81);
     assert!((f - expect).norm() < 1e-12);
@@ -146,6 +146,6 @@ fn centroidal_momentum_is_consistent() {
     let mut bad = DMatrix::zeros(5, model.nv);
     assert!(matches!(
         centroidal_momentum_matrix_into(&model, &mut data, &q, &mut bad),
-        Err(RobotError::WrongSize { .. })
+        Err(MultibodyError::WrongSize { .. })
     ));
 }

@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, UnitQuaternion, Vector3};
 use quadruped::robot::{
     center_of_mass, com_jacobian_into, forward_kinematics, forward_kinematics_vel, frame_acceleration_bias,
-    frame_jacobian, frame_velocity, integrate, log3, solo12, Data, LegGeometry, Model, ReferenceFrame, RobotError,
+    frame_jacobian, frame_velocity, integrate, log3, solo12, Data, LegGeometry, Model, MultibodyError, ReferenceFrame,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -222,8 +222,8 @@ fn leg_ik_inverts_the_model_fk() {
         }
     }
     let geo = LegGeometry::solo12(0).unwrap();
-    assert!(matches!(geo.inverse(&Vector3::new(0.6, 0.1, -0.2)), Err(RobotError::Unreachable(_))));
-    assert!(matches!(geo.inverse(&Vector3::new(f64::NAN, 0.1, -0.2)), Err(RobotError::NonFinite { .. })));
+    assert!(matches!(geo.inverse(&Vector3::new(0.6, 0.1, -0.2)), Err(MultibodyError::Unreachable(_))));
+    assert!(matches!(geo.inverse(&Vector3::new(f64::NAN, 0.1, -0.2)), Err(MultibodyError::NonFinite { .. })));
     assert!(LegGeometry::solo12(4).is_err());
 }
 
@@ -232,13 +232,13 @@ fn bad_inputs_are_typed_errors() {
     let model = solo12();
     let mut data = Data::new(&model);
     let mut q = quadruped::robot::neutral(&model);
-    assert!(matches!(forward_kinematics(&model, &mut data, &q[..5]), Err(RobotError::WrongSize { .. })));
+    assert!(matches!(forward_kinematics(&model, &mut data, &q[..5]), Err(MultibodyError::WrongSize { .. })));
     q[8] = f64::NAN;
-    assert!(matches!(forward_kinematics(&model, &mut data, &q), Err(RobotError::NonFinite { .. })));
+    assert!(matches!(forward_kinematics(&model, &mut data, &q), Err(MultibodyError::NonFinite { .. })));
     q[8] = 0.0;
     q[6] = 2.0;
-    assert!(matches!(forward_kinematics(&model, &mut data, &q), Err(RobotError::BadQuaternion { .. })));
-    assert!(matches!(model.frame_id("nope"), Err(RobotError::UnknownName(_))));
+    assert!(matches!(forward_kinematics(&model, &mut data, &q), Err(MultibodyError::BadQuaternion { .. })));
+    assert!(matches!(model.frame_id("nope"), Err(MultibodyError::UnknownName(_))));
     q[6] = 1.0;
     forward_kinematics(&model, &mut data, &q).unwrap();
     assert!(frame_jacobian(&model, &data, 999, ReferenceFrame::Local).is_err());

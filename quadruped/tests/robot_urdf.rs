@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use quadruped::robot::{solo12, JointType, Model, ModelBuilder, RevoluteSpec, Se3, SpatialInertia};
+use quadruped::robot::{solo12, JointLimits, JointSpec, JointType, Model, ModelBuilder, Se3, SpatialInertia};
 
 fn urdf_path() -> Option<PathBuf> {
     let candidates = [
@@ -42,14 +42,14 @@ fn model_from_urdf(robot: &urdf_rs::Robot) -> Model {
             let child = robot.links.iter().find(|l| l.name == j.child.link).unwrap();
             match j.joint_type {
                 urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                    b.add_revolute(RevoluteSpec {
+                    b.add_joint(JointSpec {
                         joint_name: &j.name,
                         body_name: &child.name,
                         parent,
                         placement: pose(&j.origin),
-                        axis: Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]),
+                        joint: JointType::Revolute { axis: Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]) },
                         inertia: inertia(child),
-                        effort_limit: j.limit.effort,
+                        limits: JointLimits::effort(j.limit.effort),
                     })
                     .unwrap();
                 }

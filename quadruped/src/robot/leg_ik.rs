@@ -10,8 +10,8 @@
 
 use nalgebra::Vector3;
 
-use super::error::{Result, RobotError};
 use super::solo12::{FOOT_ORIGIN, HAA_ORIGIN, HFE_ORIGIN, KFE_ORIGIN, SHANK_LENGTH, THIGH_LENGTH};
+use super::{MultibodyError, Result};
 
 /// Which of the two knee solutions to return.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,7 +41,7 @@ impl LegGeometry {
     /// Solo-12 leg `leg` (0..4 = FL, FR, HL, HR), with the nominal knee direction (front −, hind +).
     pub fn solo12(leg: usize) -> Result<Self> {
         if leg >= 4 {
-            return Err(RobotError::IndexOutOfRange { index: leg, count: 4 });
+            return Err(MultibodyError::IndexOutOfRange { index: leg, count: 4 });
         }
         let sx = if leg < 2 { 1.0 } else { -1.0 };
         let sy = if leg.is_multiple_of(2) { 1.0 } else { -1.0 };
@@ -68,12 +68,12 @@ impl LegGeometry {
     /// the thigh+shank annulus.
     pub fn inverse(&self, foot: &Vector3<f64>) -> Result<[f64; 3]> {
         if !foot.iter().all(|x| x.is_finite()) {
-            return Err(RobotError::NonFinite { what: "foot target", index: 0 });
+            return Err(MultibodyError::NonFinite { what: "foot target", index: 0 });
         }
         let p = foot - self.hip;
         let r2 = p.y * p.y + p.z * p.z - self.lateral * self.lateral;
         if r2 < 0.0 {
-            return Err(RobotError::Unreachable(format!("target {p:?} is inside the lateral offset")));
+            return Err(MultibodyError::Unreachable(format!("target {p:?} is inside the lateral offset")));
         }
         let z = -r2.sqrt();
         let q1 = p.z.atan2(p.y) - z.atan2(self.lateral);
@@ -81,7 +81,7 @@ impl LegGeometry {
         let (l1, l2) = (self.thigh, self.shank);
         let c3 = (x * x + z * z - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
         if !(-1.0 - 1e-12..=1.0 + 1e-12).contains(&c3) {
-            return Err(RobotError::Unreachable(format!("target {p:?} is out of the leg's reach")));
+            return Err(MultibodyError::Unreachable(format!("target {p:?} is out of the leg's reach")));
         }
         let mut q3 = c3.clamp(-1.0, 1.0).acos();
         if self.knee == KneeBend::Negative {

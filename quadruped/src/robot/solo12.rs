@@ -9,10 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::Result;
-use super::inertia::SpatialInertia;
-use super::model::{Model, ModelBuilder, RevoluteSpec};
-use super::se3::Se3;
+use super::{JointLimits, JointSpec, JointType, Model, ModelBuilder, Result, Se3, SpatialInertia};
 
 /// Leg names, in the configuration order.
 pub const LEG_NAMES: [&str; 4] = ["FL", "FR", "HL", "HR"];
@@ -112,32 +109,32 @@ fn build() -> Result<Model> {
         let lower = format!("{name}_LOWER_LEG");
         // Upper-leg com x (1.377e-5) follows sy in the URDF; the shoulder com x follows −sx.
         let upper_in = link(&UPPER_LEG, sy, sy)?;
-        b.add_revolute(RevoluteSpec {
+        b.add_joint(JointSpec {
             joint_name: &format!("{name}_HAA"),
             body_name: &shoulder,
             parent: "base_link",
             placement: Se3::from_translation(haa),
-            axis: Vector3::x(),
+            joint: JointType::Revolute { axis: Vector3::x() },
             inertia: link(&SHOULDER, sx, sy)?,
-            effort_limit: EFFORT_LIMIT,
+            limits: JointLimits::effort(EFFORT_LIMIT),
         })?;
-        b.add_revolute(RevoluteSpec {
+        b.add_joint(JointSpec {
             joint_name: &format!("{name}_HFE"),
             body_name: &upper,
             parent: &shoulder,
             placement: Se3::from_translation(vec_sy(HFE_ORIGIN, sy)),
-            axis: Vector3::y(),
+            joint: JointType::Revolute { axis: Vector3::y() },
             inertia: upper_in,
-            effort_limit: EFFORT_LIMIT,
+            limits: JointLimits::effort(EFFORT_LIMIT),
         })?;
-        b.add_revolute(RevoluteSpec {
+        b.add_joint(JointSpec {
             joint_name: &format!("{name}_KFE"),
             body_name: &lower,
             parent: &upper,
             placement: Se3::from_translation(vec_sy(KFE_ORIGIN, sy)),
-            axis: Vector3::y(),
+            joint: JointType::Revolute { axis: Vector3::y() },
             inertia: link(&LOWER_LEG, 1.0, sy)?,
-            effort_limit: EFFORT_LIMIT,
+            limits: JointLimits::effort(EFFORT_LIMIT),
         })?;
         b.add_fixed_link(
             FOOT_FRAMES[leg],

@@ -33,9 +33,9 @@ use super::contact::solve_pgs;
 use super::error::SimError;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
 use crate::robot::nonlinear_effects_same_q;
-use crate::robot::RobotError;
+use crate::robot::MultibodyError;
 use crate::robot::{
-    base_placement, crba, frame_jacobian_into, integrate, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
+    crba, frame_jacobian_into, integrate, root_placement, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame,
 };
 use ocp_core::cholesky::{factor_in_place, solve_in_place, solve_lower_in_place, solve_upper_in_place};
 use ocp_core::simd::Plain;
@@ -218,7 +218,7 @@ impl BuiltinSimulator {
         for k in 6..nv {
             self.m_tilde[(k, k)] += h * b;
         }
-        factor_in_place::<Plain>(self.m_tilde.as_mut_slice(), nv).map_err(RobotError::from)?;
+        factor_in_place::<Plain>(self.m_tilde.as_mut_slice(), nv).map_err(MultibodyError::from)?;
         // Contacts.
         self.active.clear();
         let margin = self.config.contact.activation_margin;
@@ -322,7 +322,7 @@ impl BuiltinSimulator {
     }
 
     fn check_fall(&mut self) -> Result<(), SimError> {
-        let m = base_placement(&self.model, &self.q)?;
+        let m = root_placement(&self.model, &self.q)?;
         let up = m.rotation[(2, 2)];
         if m.translation.z < self.config.fall.min_base_height || up < self.config.fall.max_tilt.cos() {
             self.fallen = true;
@@ -355,7 +355,7 @@ impl Simulator for BuiltinSimulator {
         if !q.iter().chain(v).all(|x| x.is_finite()) {
             return Err(SimError::NonFinite { what: "state" });
         }
-        base_placement(&self.model, q)?;
+        root_placement(&self.model, q)?;
         self.q.copy_from_slice(q);
         let n = nalgebra::Vector4::new(q[3], q[4], q[5], q[6]).norm();
         for k in 3..7 {

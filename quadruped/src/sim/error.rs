@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::robot::RobotError;
+use crate::robot::MultibodyError;
 
 /// Errors returned by [`super::Simulator`] implementations. Simulators never panic on user input.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -37,5 +37,5 @@ pub enum SimError {
     },
     /// An error from the rigid-body layer (bad quaternion, singular mass matrix...).
     #[error(transparent)]
-    Robot(#[from] RobotError),
+    Robot(#[from] MultibodyError),
 }

@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::robot::RobotError;
+use crate::robot::MultibodyError;
 
 /// Errors of [`crate::wbc`]; no function of the module panics on user input.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -30,7 +30,7 @@ pub enum WbcError {
     InvalidParameter(String),
     /// The rigid-body algorithms rejected the state.
     #[error("robot model: {0}")]
-    Robot(#[from] RobotError),
+    Robot(#[from] MultibodyError),
     /// The equality constraints (floating-base dynamics and stance-foot accelerations) are rank
     /// deficient, e.g. a stance leg at a kinematic singularity.
     #[error("equality constraints are rank deficient (pivot {pivot:e} at column {column})")]

@@ -3,12 +3,12 @@
 //!
 //! Recursion (Featherstone, RBDA §3.3, in body coordinates), for body `i` with parent `λ(i)`:
 //! `oM_i = oM_λ · λM_i(q_i)`, `v_i = ⁱX_λ v_λ + S_i q̇_i`, `a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i`,
-//! where `ⁱX_λ` is the inverse motion action of `λM_i`. For the root, `S = I₆`, so `v_0 = v[0..6]` and
-//! `a_0 = v̇[0..6]` (body-frame quantities).
+//! where `ⁱX_λ` is the inverse motion action of `λM_i`. For a floating root, `S = I₆`, so `v_0 = v[0..6]`
+//! and `a_0 = v̇[0..6]` (body-frame quantities); a fixed root has `v_0 = a_0 = 0`.
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::configuration::base_placement;
+use super::configuration::root_placement;
 use super::data::Data;
 use super::error::{check_vec, Result};
 use super::model::{JointType, Model};
@@ -51,16 +51,22 @@ pub(crate) fn joint_transform(model: &Model, i: usize, q: &[f64]) -> Se3 {
             let r = axis_rotation(&axis, q[body.idx_q]);
             Se3::new(body.placement.rotation * r, body.placement.translation)
         }
-        JointType::FreeFlyer => body.placement,
+        JointType::Prismatic { axis } => Se3::new(
+            body.placement.rotation,
+            body.placement.translation + body.placement.rotation * (axis * q[body.idx_q]),
+        ),
+        JointType::FreeFlyer | JointType::Fixed => body.placement,
     }
 }
 
-/// Joint axis of a revolute body as a unit motion `S_i = (0, axis)` (zero for the root).
+/// Motion subspace of a one-DoF joint as a unit motion: `S_i = (0, axis)` (revolute),
+/// `(axis, 0)` (prismatic); zero for the root.
 #[inline]
 pub(crate) fn joint_motion(model: &Model, i: usize) -> Motion {
     match model.bodies[i].joint {
         JointType::Revolute { axis } => Motion::new(Vector3::zeros(), axis),
-        JointType::FreeFlyer => Motion::zero(),
+        JointType::Prismatic { axis } => Motion::new(axis, Vector3::zeros()),
+        JointType::FreeFlyer | JointType::Fixed => Motion::zero(),
     }
 }
 
@@ -73,7 +79,7 @@ pub(crate) fn forward_pass(
     a: Option<&[f64]>,
     root_acc: Motion,
 ) -> Result<()> {
-    let base = base_placement(model, q)?;
+    let base = root_placement(model, q)?;
     if let Some(v) = v {
         check_vec("v", v, model.nv)?;
     }
@@ -100,10 +106,15 @@ pub(crate) fn forward_pass(
 /// Velocity/acceleration recursion using the placements already in `data.li_m_i` (sizes checked by
 /// the caller).
 pub(crate) fn motion_pass(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, root_acc: Motion) {
-    data.v[0] = Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
+    let floating = model.has_floating_base();
+    data.v[0] = if floating {
+        Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))
+    } else {
+        Motion::zero()
+    };
     let a0 = match a {
-        Some(a) => Motion::new(Vector3::new(a[0], a[1], a[2]), Vector3::new(a[3], a[4], a[5])),
-        None => Motion::zero(),
+        Some(a) if floating => Motion::new(Vector3::new(a[0], a[1], a[2]), Vector3::new(a[3], a[4], a[5])),
+        _ => Motion::zero(),
     };
     data.a[0] = a0 + root_acc;
     for i in 1..model.bodies.len() {

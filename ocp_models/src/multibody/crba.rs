@@ -2,7 +2,7 @@
 //!
 //! Backward pass `I^c_λ(i) += λX*_i I^c_i ⁱX_λ` (composite inertias in body frames), then for every
 //! joint `i`: `F = I^c_i S_i`, `M_ii = S_iᵀF`, and walking up the ancestors `j`: `F ← λX*_j F`,
-//! `M_ji = M_ijᵀ = S_jᵀF`. The free-flyer block is `M[0..6, 0..6] = I^c_0` (base axes, linear first).
+//! `M_ji = M_ijᵀ = S_jᵀF`. A free-flyer's block is `M[0..6, 0..6] = I^c_0` (base axes, linear first).
 
 use nalgebra::DMatrix;
 
@@ -37,7 +37,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
             j = p;
             let body = &model.bodies[j];
             match body.joint {
-                JointType::Revolute { .. } => {
+                JointType::Revolute { .. } | JointType::Prismatic { .. } => {
                     let val = joint_motion(model, j).dot(&f);
                     m[(body.idx_v, iv)] = val;
                     m[(iv, body.idx_v)] = val;
@@ -49,14 +49,16 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
                         m[(iv, body.idx_v + k)] = fv[k];
                     }
                 }
+                JointType::Fixed => {}
             }
         }
     }
-    let i0 = data.ic[0].to_matrix();
-    let r0 = model.bodies[0].idx_v;
-    for r in 0..6 {
-        for c in 0..6 {
-            m[(r0 + r, r0 + c)] = i0[(r, c)];
+    if model.has_floating_base() {
+        let i0 = data.ic[0].to_matrix();
+        for r in 0..6 {
+            for c in 0..6 {
+                m[(r, c)] = i0[(r, c)];
+            }
         }
     }
     Ok(&data.mass_matrix)

@@ -9,7 +9,7 @@
 use nalgebra::{DMatrix, Vector3};
 
 use super::data::Data;
-use super::error::{Result, RobotError};
+use super::error::{MultibodyError, Result};
 use super::kinematics::{joint_motion, ReferenceFrame};
 use super::model::{JointType, Model};
 use super::motion::Motion;
@@ -25,7 +25,7 @@ pub fn frame_jacobian_into(
 ) -> Result<()> {
     model.check_frame(frame)?;
     if out.nrows() != 6 || out.ncols() != model.nv {
-        return Err(RobotError::WrongSize { what: "jacobian (6 x nv)", expected: 6 * model.nv, got: out.len() });
+        return Err(MultibodyError::WrongSize { what: "jacobian (6 x nv)", expected: 6 * model.nv, got: out.len() });
     }
     out.as_mut_slice().fill(0.0);
     let of = &data.o_m_f[frame];
@@ -58,7 +58,10 @@ pub fn frame_jacobian_into(
                     write(body.idx_v + k, om.act_motion(&e));
                 }
             }
-            JointType::Revolute { .. } => write(body.idx_v, om.act_motion(&joint_motion(model, b))),
+            JointType::Revolute { .. } | JointType::Prismatic { .. } => {
+                write(body.idx_v, om.act_motion(&joint_motion(model, b)))
+            }
+            JointType::Fixed => {}
         }
         match body.parent {
             Some(pb) => b = pb,
@@ -81,7 +84,7 @@ pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, rf: ReferenceFra
 /// Used for the rolling contact point of a spherical foot (`offset = −r·ẑ`).
 pub fn shifted_point_jacobian(jac6: &DMatrix<f64>, offset_world: &Vector3<f64>, out: &mut DMatrix<f64>) -> Result<()> {
     if jac6.nrows() != 6 || out.nrows() != 3 || out.ncols() != jac6.ncols() {
-        return Err(RobotError::WrongSize {
+        return Err(MultibodyError::WrongSize {
             what: "point jacobian (3 x nv)",
             expected: 3 * jac6.ncols(),
             got: out.len(),

@@ -1,13 +1,13 @@
-//! Typed errors of the rigid-body module.
+//! Typed errors of the rigid-body models and algorithms.
 
 use thiserror::Error;
 
 /// Errors returned by model construction and by the rigid-body algorithms.
 ///
-/// No algorithm of [`crate::robot`] panics on user input; wrong sizes, non-finite values or
+/// No algorithm of [`crate::multibody`] panics on user input; wrong sizes, non-finite values or
 /// inconsistent model descriptions are reported through this enum.
 #[derive(Debug, Clone, PartialEq, Error)]
-pub enum RobotError {
+pub enum MultibodyError {
     /// A vector or matrix argument has the wrong length or shape.
     #[error("{what}: expected size {expected}, got {got}")]
     WrongSize {
@@ -57,27 +57,27 @@ pub enum RobotError {
         /// The offending pivot value.
         pivot: f64,
     },
-    /// A leg inverse-kinematics target is out of the leg's workspace.
-    #[error("foot target out of reach: {0}")]
+    /// An inverse-kinematics target is out of the chain's workspace.
+    #[error("target out of reach: {0}")]
     Unreachable(String),
 }
 
-impl From<ocp_core::cholesky::NotPositiveDefinite> for RobotError {
+impl From<ocp_core::cholesky::NotPositiveDefinite> for MultibodyError {
     fn from(e: ocp_core::cholesky::NotPositiveDefinite) -> Self {
-        RobotError::NotPositiveDefinite { row: e.row, pivot: e.pivot }
+        MultibodyError::NotPositiveDefinite { row: e.row, pivot: e.pivot }
     }
 }
 
 /// Shorthand result type of the rigid-body module.
-pub type Result<T> = std::result::Result<T, RobotError>;
+pub type Result<T> = std::result::Result<T, MultibodyError>;
 
 /// Checks a slice length and finiteness.
 pub(crate) fn check_vec(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() != expected {
-        return Err(RobotError::WrongSize { what, expected, got: x.len() });
+        return Err(MultibodyError::WrongSize { what, expected, got: x.len() });
     }
     if let Some(index) = x.iter().position(|v| !v.is_finite()) {
-        return Err(RobotError::NonFinite { what, index });
+        return Err(MultibodyError::NonFinite { what, index });
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! Forward pass as in [`super::kinematics`] with the root acceleration offset by gravity,
 //! `a_0 = v̇_B − ᴮX_o·(g, 0)` (so gravity needs no per-body force); then per body
 //! `f_i = I_i a_i + v_i ×* I_i v_i`, and backward `τ_i = S_iᵀ f_i`, `f_λ(i) += λX*_i f_i`.
-//! For the free-flyer `τ[0..6] = f_0`: the base wrench in base axes, about the base origin.
+//! For a free-flyer `τ[0..6] = f_0`: the base wrench in base axes, about the base origin.
 //! The result satisfies `τ = M(q)·v̇ + h(q, v)`, `h = C(q, v)·v + g(q)`.
 
 use nalgebra::DVector;
@@ -15,7 +15,7 @@ use super::model::{JointType, Model};
 use super::motion::Motion;
 
 fn gravity_offset(model: &Model, data: &Data) -> Motion {
-    // −g expressed in the base frame (the base placement is written first by forward_pass).
+    // −g expressed in the root frame (the root placement is written first by forward_pass).
     Motion::new(-data.o_m_i[0].rotation.tr_mul(&model.gravity), nalgebra::Vector3::zeros())
 }
 
@@ -41,7 +41,7 @@ fn backward_pass(model: &Model, data: &mut Data) {
     for i in (0..model.bodies.len()).rev() {
         let body = &model.bodies[i];
         match body.joint {
-            JointType::Revolute { .. } => {
+            JointType::Revolute { .. } | JointType::Prismatic { .. } => {
                 data.tau[body.idx_v] = joint_motion(model, i).dot(&data.f[i]);
                 let fp = data.li_m_i[i].act_force(&data.f[i]);
                 if let Some(p) = body.parent {
@@ -54,13 +54,15 @@ fn backward_pass(model: &Model, data: &mut Data) {
                     data.tau[body.idx_v + k] = f[k];
                 }
             }
+            JointType::Fixed => {}
         }
     }
 }
 
 /// Nonlinear effects `h(q, v)` into `data.nle`, reusing the placements of the last forward-kinematics
-/// call (which must have been made at the same `q`; `v` must have length nv and be finite).
-pub(crate) fn nonlinear_effects_same_q(model: &Model, data: &mut Data, v: &[f64]) {
+/// call (which must have been made at the same `q`). For simulators and controllers that evaluate
+/// several quantities at one `q`; `v` must have length nv (checked) and be finite.
+pub fn nonlinear_effects_same_q(model: &Model, data: &mut Data, v: &[f64]) {
     let g = gravity_offset(model, data);
     motion_pass(model, data, v, None, g);
     backward_pass(model, data);

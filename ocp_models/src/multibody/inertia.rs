@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use super::error::{Result, RobotError};
+use super::error::{MultibodyError, Result};
 use super::motion::{Force, Motion};
 use super::se3::{skew, Se3};
 
@@ -38,13 +38,13 @@ impl SpatialInertia {
     pub fn new(mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Result<Self> {
         let finite = mass.is_finite() && com.iter().all(|x| x.is_finite()) && inertia.iter().all(|x| x.is_finite());
         if !finite {
-            return Err(RobotError::InvalidParameter("inertia contains a non-finite value".into()));
+            return Err(MultibodyError::InvalidParameter("inertia contains a non-finite value".into()));
         }
         if mass < 0.0 {
-            return Err(RobotError::InvalidParameter(format!("negative mass {mass}")));
+            return Err(MultibodyError::InvalidParameter(format!("negative mass {mass}")));
         }
         if (inertia - inertia.transpose()).abs().max() > 1e-12 {
-            return Err(RobotError::InvalidParameter("rotational inertia is not symmetric".into()));
+            return Err(MultibodyError::InvalidParameter("rotational inertia is not symmetric".into()));
         }
         let ev = inertia.symmetric_eigenvalues();
         let tol = 1e-12;
@@ -53,7 +53,7 @@ impl SpatialInertia {
             || ev[1] + ev[2] < ev[0] - tol
             || ev[0] + ev[2] < ev[1] - tol
         {
-            return Err(RobotError::InvalidParameter(format!(
+            return Err(MultibodyError::InvalidParameter(format!(
                 "rotational inertia is not physical: eigenvalues {ev:?}"
             )));
         }

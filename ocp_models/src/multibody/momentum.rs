@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, Vector3};
 
 use super::crba::crba;
 use super::data::Data;
-use super::error::{Result, RobotError};
+use super::error::{MultibodyError, Result};
 use super::kinematics::{forward_kinematics, forward_kinematics_vel, joint_motion};
 use super::model::{JointType, Model};
 use super::motion::{Force, Motion};
@@ -62,7 +62,10 @@ fn for_each_unit_motion(model: &Model, data: &Data, mut f: impl FnMut(usize, Mot
                     f(body.idx_v + k, om.act_motion(&e), i);
                 }
             }
-            JointType::Revolute { .. } => f(body.idx_v, om.act_motion(&joint_motion(model, i)), i),
+            JointType::Revolute { .. } | JointType::Prismatic { .. } => {
+                f(body.idx_v, om.act_motion(&joint_motion(model, i)), i)
+            }
+            JointType::Fixed => {}
         }
     }
 }
@@ -71,7 +74,11 @@ fn for_each_unit_motion(model: &Model, data: &Data, mut f: impl FnMut(usize, Mot
 /// `(m_sub(j)/m)·(v_o + ω × c_sub(j))` with `(v_o, ω) = S_j` in world coordinates.
 pub fn com_jacobian_into(model: &Model, data: &mut Data, q: &[f64], out: &mut DMatrix<f64>) -> Result<()> {
     if out.nrows() != 3 || out.ncols() != model.nv {
-        return Err(RobotError::WrongSize { what: "com jacobian (3 x nv)", expected: 3 * model.nv, got: out.len() });
+        return Err(MultibodyError::WrongSize {
+            what: "com jacobian (3 x nv)",
+            expected: 3 * model.nv,
+            got: out.len(),
+        });
     }
     center_of_mass(model, data, q)?;
     let mtot = data.subtree_mass[0];
@@ -105,7 +112,7 @@ pub fn centroidal_momentum_matrix_into(
     out: &mut DMatrix<f64>,
 ) -> Result<()> {
     if out.nrows() != 6 || out.ncols() != model.nv {
-        return Err(RobotError::WrongSize {
+        return Err(MultibodyError::WrongSize {
             what: "centroidal matrix (6 x nv)",
             expected: 6 * model.nv,
             got: out.len(),

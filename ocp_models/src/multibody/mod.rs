@@ -1,0 +1,69 @@
+//! Rigid-body kinematics and dynamics of kinematic trees (Featherstone's algorithms, Pinocchio's
+//! conventions), for any robot described by a [`Model`].
+//!
+//! # Conventions (Pinocchio's)
+//! - A floating base contributes `q = [p (3), quaternion (x, y, z, w) (4)]` (base position and
+//!   orientation in the world) and `v = [v_B (3), ω_B (3)]`, the base linear and angular velocity
+//!   **in the base frame** — the body twist of the base link, so `oṀ_B = oM_B [(v_B, ω_B)]^` and
+//!   [`integrate`] uses the SE(3) exponential. A fixed base contributes nothing. The one-DoF joints
+//!   (revolute, prismatic) follow, one coordinate each.
+//! - Spatial vectors are stored linear part first: motions `(v, ω)`, forces `(f, n)`.
+//! - Generalised forces are conjugate to `v`: with a floating base the first six entries are a base
+//!   wrench in base axes about the base origin; the others joint torques or forces.
+//! - Gravity is `model.gravity`, `(0, 0, −9.81)` by default (world `z` up).
+//!
+//! | concept | file | items |
+//! |---|---|---|
+//! | tree description: bodies, joints, limits, frames | `model.rs` | [`Model`], [`Body`], [`JointType`], [`JointLimits`], [`Frame`] |
+//! | validating construction | `builder.rs` | [`ModelBuilder`], [`JointSpec`] |
+//! | rigid transforms, SO(3) exp/log | `se3.rs` | [`Se3`], [`exp3`], [`log3`], [`skew`] |
+//! | spatial motions and forces | `motion.rs` | [`Motion`], [`Force`] |
+//! | spatial inertia | `inertia.rs` | [`SpatialInertia`] |
+//! | preallocated workspace | `data.rs` | [`Data`] |
+//! | root placement, neutral configuration, `q ⊕ v·dt` | `configuration.rs` | [`root_placement`], [`neutral`], [`integrate`], [`write_base`] |
+//! | forward kinematics, frame velocities and accelerations | `kinematics.rs` | [`forward_kinematics`], [`frame_velocity`], [`frame_classical_acceleration`], [`ReferenceFrame`] |
+//! | frame Jacobians | `jacobian.rs` | [`frame_jacobian_into`], [`shifted_point_jacobian`] |
+//! | inverse dynamics (RNEA) | `rnea.rs` | [`rnea`], [`nonlinear_effects`], [`generalized_gravity`], [`coriolis_term`] |
+//! | mass matrix (CRBA) | `crba.rs` | [`crba`] |
+//! | forward dynamics, energies | `dynamics.rs` | [`forward_dynamics`], [`kinetic_energy`], [`potential_energy`] |
+//! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
+//! | errors | `error.rs` | [`MultibodyError`] |
+//!
+//! All algorithms write into a preallocated [`Data`] and return [`MultibodyError`] instead of
+//! panicking.
+
+// Index loops mirror the algorithms' equations (rows, columns, bodies); iterator chains would hide them.
+#![allow(clippy::needless_range_loop)]
+
+mod builder;
+mod configuration;
+mod crba;
+mod data;
+mod dynamics;
+mod error;
+mod inertia;
+mod jacobian;
+mod kinematics;
+mod model;
+mod momentum;
+mod motion;
+mod rnea;
+mod se3;
+
+pub use builder::{JointSpec, ModelBuilder};
+pub use configuration::{integrate, neutral, root_placement, write_base};
+pub use crba::crba;
+pub use data::Data;
+pub use dynamics::{forward_dynamics, kinetic_energy, potential_energy};
+pub use error::{MultibodyError, Result};
+pub use inertia::SpatialInertia;
+pub use jacobian::{frame_jacobian, frame_jacobian_into, shifted_point_jacobian};
+pub use kinematics::{
+    forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration_bias,
+    frame_classical_acceleration, frame_placement, frame_velocity, ReferenceFrame,
+};
+pub use model::{Body, Frame, JointLimits, JointType, Model};
+pub use momentum::{center_of_mass, centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into};
+pub use motion::{Force, Motion};
+pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, nonlinear_effects_same_q, rnea};
+pub use se3::{exp3, log3, skew, Se3};
