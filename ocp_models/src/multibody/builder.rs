@@ -113,10 +113,12 @@ impl ModelBuilder {
         let joint = match spec.joint {
             JointType::Revolute { axis } => JointType::Revolute { axis: unit(axis)? },
             JointType::Prismatic { axis } => JointType::Prismatic { axis: unit(axis)? },
-            JointType::FreeFlyer | JointType::Fixed => return Err(MultibodyError::InvalidParameter(format!(
+            JointType::FreeFlyer | JointType::Fixed => {
+                return Err(MultibodyError::InvalidParameter(format!(
                 "joint {}: only the root may be a free-flyer or fixed joint (merge fixed links with add_fixed_link)",
                 spec.joint_name
-            ))),
+            )))
+            }
         };
         spec.limits.validate(spec.joint_name)?;
         let inertia = SpatialInertia::new(spec.inertia.mass, spec.inertia.com, spec.inertia.inertia)?;

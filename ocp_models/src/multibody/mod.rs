@@ -17,6 +17,8 @@
 //! | tree description: bodies, joints, limits, frames | `model.rs` | [`Model`], [`Body`], [`JointType`], [`JointLimits`], [`Frame`] |
 //! | validating construction | `builder.rs` | [`ModelBuilder`], [`JointSpec`] |
 //! | rigid transforms, SO(3) exp/log | `se3.rs` | [`Se3`], [`exp3`], [`log3`], [`skew`] |
+//! | SE(3) tangent calculus: `log6`, `Jexp6`, `Jlog6`, adjoint | `se3_tangent.rs` | [`log6`], [`jexp6`], [`jlog6`], [`adjoint`] |
+//! | the state manifold `x = (q, v)` | `state.rs` | [`MultibodyState`] |
 //! | spatial motions and forces | `motion.rs` | [`Motion`], [`Force`] |
 //! | spatial inertia | `inertia.rs` | [`SpatialInertia`] |
 //! | preallocated workspace | `data.rs` | [`Data`] |
@@ -49,6 +51,8 @@ mod momentum;
 mod motion;
 mod rnea;
 mod se3;
+mod se3_tangent;
+mod state;
 
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
@@ -67,3 +71,5 @@ pub use momentum::{center_of_mass, centroidal_momentum, centroidal_momentum_matr
 pub use motion::{Force, Motion};
 pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, nonlinear_effects_same_q, rnea};
 pub use se3::{exp3, log3, skew, Se3};
+pub use se3_tangent::{adjoint, jexp3, jexp3_inverse, jexp6, jlog6, log6};
+pub use state::MultibodyState;
