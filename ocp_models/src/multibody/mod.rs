@@ -28,6 +28,7 @@
 //! | inverse dynamics (RNEA) | `rnea.rs` | [`rnea`], [`nonlinear_effects`], [`generalized_gravity`], [`coriolis_term`] |
 //! | mass matrix (CRBA) | `crba.rs` | [`crba`] |
 //! | forward dynamics, energies | `dynamics.rs` | [`forward_dynamics`], [`kinetic_energy`], [`potential_energy`] |
+//! | rigid contact dynamics (KKT by Schur complement, Baumgarte gains) and impulse dynamics | `contact_dynamics.rs` | [`ContactSet`], [`RigidContact`], [`ContactData`], [`contact_dynamics`], [`impulse_dynamics`] |
 //! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
 //! | errors | `error.rs` | [`MultibodyError`] |
 //!
@@ -39,6 +40,7 @@
 
 mod builder;
 mod configuration;
+mod contact_dynamics;
 mod crba;
 mod data;
 mod dynamics;
@@ -56,6 +58,7 @@ mod state;
 
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
+pub use contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 pub use crba::crba;
 pub use data::Data;
 pub use dynamics::{forward_dynamics, kinetic_energy, potential_energy};
