@@ -1,6 +1,6 @@
 //! Preallocated workspace of the rigid-body algorithms (Pinocchio's `Data`).
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 use super::inertia::SpatialInertia;
 use super::model::Model;
@@ -42,6 +42,53 @@ pub struct Data {
     pub chol: DMatrix<f64>,
     /// Centre of mass (world).
     pub com: Vector3<f64>,
+
+    // World-frame quantities of ABA, M⁻¹ and the derivatives (Pinocchio's `oMi`-based fields).
+    /// World motion-subspace columns `oS_k = oX_i S_i e_k`, one per velocity coordinate (the columns
+    /// of the world Jacobian, at the world origin).
+    pub o_s: Vec<Motion>,
+    /// Body twists in world coordinates `ov_i = oX_i v_i`.
+    pub ov: Vec<Motion>,
+    /// Body spatial accelerations in world coordinates `oa_i = oX_i a_i` (gravity included as
+    /// `−(g, 0)` when written by the dynamics derivatives).
+    pub oa: Vec<Motion>,
+    /// Per velocity coordinate `k` of body `i` with parent `λ`: `∂ov_i/∂q_k` minus its rigid part,
+    /// `ov_λ × oS_k` (Pinocchio's `dVdq`).
+    pub dv_dq_cols: Vec<Motion>,
+    /// Per velocity coordinate: `oa_λ × oS_k + ov_λ × (ov_λ × oS_k)` (Pinocchio's `dAdq`).
+    pub da_dq_cols: Vec<Motion>,
+    /// Per velocity coordinate: `ov_λ × oS_k + ov_i × oS_k` (Pinocchio's `dAdv`).
+    pub da_dv_cols: Vec<Motion>,
+    /// World composite inertias of the subtrees (6×6), derivatives and M⁻¹.
+    pub o_ycrb: Vec<Matrix6<f64>>,
+    /// Their variations `Σ_subtree crf(ov)·Y − Y·crm(ov) + force_cross(Y·ov)`.
+    pub do_ycrb: Vec<Matrix6<f64>>,
+    /// World subtree forces `oF_i = Σ_{j ⪰ i} of_j` (dynamics derivatives).
+    pub o_f: Vec<Force>,
+    /// `∂τ/∂q` (nv × nv, tangent space), from the RNEA derivatives.
+    pub dtau_dq: DMatrix<f64>,
+    /// `∂τ/∂v` (nv × nv), from the RNEA derivatives.
+    pub dtau_dv: DMatrix<f64>,
+    /// `∂v̇/∂q` (nv × nv, tangent space), from the ABA derivatives.
+    pub ddq_dq: DMatrix<f64>,
+    /// `∂v̇/∂v` (nv × nv), from the ABA derivatives.
+    pub ddq_dv: DMatrix<f64>,
+    /// `M(q)⁻¹` (nv × nv), from [`super::minverse`] (and the ABA derivatives, where it is `∂v̇/∂τ`).
+    pub minv: DMatrix<f64>,
+    /// Articulated inertias `I^A_i` of ABA, world frame.
+    pub aba_ia: Vec<Matrix6<f64>>,
+    /// Articulated bias forces `p^A_i` of ABA, world frame.
+    pub aba_pa: Vec<Force>,
+    /// Velocity-product accelerations `c_i = ov_i × oS_i q̇_i` of ABA, world frame.
+    pub aba_c: Vec<Motion>,
+    /// `U_i = I^A_i oS_i` of the one-DoF joints (ABA).
+    pub aba_u: Vec<Vector6<f64>>,
+    /// `D_i⁻¹ = (oS_iᵀ U_i)⁻¹` of the one-DoF joints (ABA).
+    pub aba_dinv: Vec<f64>,
+    /// `u_i = τ_i − oS_iᵀ p^A_i` of the one-DoF joints (ABA).
+    pub aba_uu: Vec<f64>,
+    /// M⁻¹ workspace: one 6 × nv block per body (column-major, body after body).
+    pub minv_work: Vec<f64>,
 }
 
 impl Data {
@@ -65,6 +112,27 @@ impl Data {
             ddq: DVector::zeros(nv),
             chol: DMatrix::zeros(nv, nv),
             com: Vector3::zeros(),
+            o_s: vec![Motion::zero(); nv],
+            ov: vec![Motion::zero(); nb],
+            oa: vec![Motion::zero(); nb],
+            dv_dq_cols: vec![Motion::zero(); nv],
+            da_dq_cols: vec![Motion::zero(); nv],
+            da_dv_cols: vec![Motion::zero(); nv],
+            o_ycrb: vec![Matrix6::zeros(); nb],
+            do_ycrb: vec![Matrix6::zeros(); nb],
+            o_f: vec![Force::zero(); nb],
+            dtau_dq: DMatrix::zeros(nv, nv),
+            dtau_dv: DMatrix::zeros(nv, nv),
+            ddq_dq: DMatrix::zeros(nv, nv),
+            ddq_dv: DMatrix::zeros(nv, nv),
+            minv: DMatrix::zeros(nv, nv),
+            aba_ia: vec![Matrix6::zeros(); nb],
+            aba_pa: vec![Force::zero(); nb],
+            aba_c: vec![Motion::zero(); nb],
+            aba_u: vec![Vector6::zeros(); nb],
+            aba_dinv: vec![0.0; nb],
+            aba_uu: vec![0.0; nb],
+            minv_work: vec![0.0; 6 * nv * nb],
         }
     }
 }

@@ -26,6 +26,13 @@
 //! | inverse dynamics (RNEA) | `rnea.rs` | [`rnea`], [`nonlinear_effects`], [`generalized_gravity`], [`coriolis_term`] |
 //! | mass matrix (CRBA) | `crba.rs` | [`crba`] |
 //! | forward dynamics, energies | `dynamics.rs` | [`forward_dynamics`], [`kinetic_energy`], [`potential_energy`] |
+//! | forward dynamics by ABA (O(n)) | `aba.rs` | [`aba`] |
+//! | `M(q)⁻¹` by the ABA recursions | `minverse.rs` | [`minverse`] |
+//! | world-frame recursions of ABA and the derivatives | `world.rs` | (internal) |
+//! | 6×6 spatial operators | `spatial_matrix.rs` | (internal) |
+//! | derivatives of inverse dynamics | `rnea_derivatives.rs` | [`rnea_derivatives`] |
+//! | derivatives of forward dynamics | `aba_derivatives.rs` | [`aba_derivatives`] |
+//! | frame velocity and acceleration derivatives | `kinematics_derivatives.rs` | [`kinematics_derivatives`], [`frame_velocity_derivatives`], [`frame_acceleration_derivatives`], [`frame_classical_acceleration_derivatives`], [`frame_acceleration`] |
 //! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
 //! | errors | `error.rs` | [`MultibodyError`] |
 //!
@@ -35,6 +42,8 @@
 // Index loops mirror the algorithms' equations (rows, columns, bodies); iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+mod aba;
+mod aba_derivatives;
 mod builder;
 mod configuration;
 mod crba;
@@ -44,12 +53,19 @@ mod error;
 mod inertia;
 mod jacobian;
 mod kinematics;
+mod kinematics_derivatives;
+mod minverse;
 mod model;
 mod momentum;
 mod motion;
 mod rnea;
+mod rnea_derivatives;
 mod se3;
+mod spatial_matrix;
+mod world;
 
+pub use aba::aba;
+pub use aba_derivatives::aba_derivatives;
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
 pub use crba::crba;
@@ -62,8 +78,14 @@ pub use kinematics::{
     forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration_bias,
     frame_classical_acceleration, frame_placement, frame_velocity, ReferenceFrame,
 };
+pub use kinematics_derivatives::{
+    frame_acceleration, frame_acceleration_derivatives, frame_classical_acceleration_derivatives,
+    frame_velocity_derivatives, kinematics_derivatives,
+};
+pub use minverse::minverse;
 pub use model::{Body, Frame, JointLimits, JointType, Model};
 pub use momentum::{center_of_mass, centroidal_momentum, centroidal_momentum_matrix_into, com_jacobian_into};
 pub use motion::{Force, Motion};
 pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, nonlinear_effects_same_q, rnea};
+pub use rnea_derivatives::rnea_derivatives;
 pub use se3::{exp3, log3, skew, Se3};
