@@ -274,3 +274,74 @@ fn bad_contact_sets_are_refused() {
     let other = contacts(&model, &[(0, ContactKind::Point, ReferenceFrame::Local)], (0.0, 0.0));
     assert!(contact_dynamics(&model, &mut data, &other, &mut cd, &q, &v, &v).is_err());
 }
+
+/// Central differences of `(v̇, λ)` along `q ⊕ δ`, `v + δ`, `τ + δ`, step `h`; the analytic
+/// derivatives must agree to `tol·(1 + ‖·‖∞)` with `tol ~ h²·(third derivative)`, here 1e-5
+/// for `h = 1e-5` on accelerations of order 10–1000.
+#[test]
+fn contact_derivatives_match_finite_differences() {
+    use ocp_models::multibody::{contact_dynamics_derivatives, ContactDerivatives};
+    use ContactKind::*;
+    use ReferenceFrame::*;
+    let model = quadruped_tree();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let nv = model.nv;
+    let h = 1e-5;
+    let sets = [
+        (vec![(0, Point, Local), (1, Point, LocalWorldAligned), (3, Point, Local)], (0.0, 0.0)),
+        (vec![(0, Point, Local), (2, Point, LocalWorldAligned)], (30.0, 5.0)),
+        (vec![(1, Frame, Local)], (0.0, 0.0)),
+        (vec![(1, Frame, Local), (3, Point, LocalWorldAligned)], (15.0, 2.0)),
+        (vec![(2, Frame, LocalWorldAligned), (0, Point, LocalWorldAligned)], (0.0, 3.0)),
+    ];
+    for (kinds, gains) in &sets {
+        let set = contacts(&model, kinds, *gains);
+        let mut cd = ContactData::new(&model, &set);
+        let mut dd = ContactDerivatives::new(&model, &set);
+        let nc = set.nc();
+        for _ in 0..4 {
+            let (q, v, tau) = random_state(&model, &mut rng);
+            contact_dynamics_derivatives(&model, &mut data, &set, &mut cd, &mut dd, &q, &v, &tau).unwrap();
+            let mut eval = |q: &[f64], v: &[f64], tau: &[f64]| {
+                contact_dynamics(&model, &mut data, &set, &mut cd, q, v, tau).unwrap();
+                let mut out = cd.solution.as_slice().to_vec();
+                out.extend_from_slice(cd.force.as_slice());
+                out
+            };
+            for (which, analytic_a, analytic_f) in
+                [(0, &dd.da_dq, &dd.df_dq), (1, &dd.da_dv, &dd.df_dv), (2, &dd.da_dtau, &dd.df_dtau)]
+            {
+                let mut fd = DMatrix::zeros(nv + nc, nv);
+                for k in 0..nv {
+                    let mut plus_minus = [vec![], vec![]];
+                    for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
+                        let (mut qq, mut vv, mut tt) = (q.clone(), v.clone(), tau.clone());
+                        match which {
+                            0 => {
+                                let mut dq = vec![0.0; nv];
+                                dq[k] = sign * h;
+                                integrate(&model, &q, &dq, 1.0, &mut qq).unwrap();
+                            }
+                            1 => vv[k] += sign * h,
+                            _ => tt[k] += sign * h,
+                        }
+                        plus_minus[s] = eval(&qq, &vv, &tt);
+                    }
+                    for r in 0..nv + nc {
+                        fd[(r, k)] = (plus_minus[0][r] - plus_minus[1][r]) / (2.0 * h);
+                    }
+                }
+                let mut analytic = DMatrix::zeros(nv + nc, nv);
+                analytic.rows_mut(0, nv).copy_from(analytic_a);
+                analytic.rows_mut(nv, nc).copy_from(analytic_f);
+                let err = (&analytic - &fd).amax();
+                let scale = 1.0 + fd.amax();
+                assert!(
+                    err <= 1e-5 * scale,
+                    "set {kinds:?} gains {gains:?}, wrt {which}: error {err:e}, scale {scale:e}"
+                );
+            }
+        }
+    }
+}

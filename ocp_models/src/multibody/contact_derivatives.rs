@@ -1,0 +1,270 @@
+//! Analytic derivatives of rigid contact dynamics (Crocoddyl's
+//! `DifferentialActionModelContactFwdDynamics::calcDiff`): `∂v̇/∂q`, `∂v̇/∂v`, `∂v̇/∂τ` and the same
+//! for the contact forces `λ`, with `q` along its tangent space.
+//!
+//! Differentiating the two rows of [`super::contact_dynamics`],
+//! `RNEA(q, v, v̇) − Jᵀλ = τ` and `J v̇ + a₀ = 0`, at fixed `(v̇, λ)` gives
+//! `[M −Jᵀ; J 0]·[dv̇; dλ] = [dτ − ∂ₓ(RNEA − Jᵀλ); −∂ₓ(J v̇ + a₀)]`, solved with the factors of the
+//! forward pass: `z = L⁻¹r₁`, `dλ = S⁻¹(r₂ − Yᵀz)`, `dv̇ = L⁻ᵀ(z + Y dλ)`. The pieces:
+//! - `∂ₓRNEA` from [`super::rnea_derivatives`] at the solution `v̇`;
+//! - `∂(J_cᵀλ_c)/∂q` for a force `f` held by frame `c` (`of` its world value about the origin):
+//!   `oS_lᵀ(oS_k ×* of)` for coordinates `l` of strict ancestors of `k`'s body on the frame's path
+//!   (zero otherwise, since `S` and `of` turn together); a world-aligned force also turns in the
+//!   frame, adding `J_linᵀ[f_lin]× J_ang (+ J_angᵀ[f_ang]× J_ang)` in local axes;
+//! - `∂ₓ(J v̇ + a₀)`: the local frame acceleration derivatives at `v̇` (classical for points,
+//!   spatial for frames) plus the Baumgarte terms `k_p(J_lin + [Rᵀ(p − p*)]× J_ang)` (local point),
+//!   `k_p J log6` (frame: `k_p Jlog6(M*⁻¹M)·J`), `k_d ∂v_f`; world-aligned rows are `R(∂y − [y]× J_ang)`
+//!   of their local counterpart `y` (and `k_p R J_lin` for a point's world position error).
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use ocp_core::cholesky::{solve_in_place, solve_lower_in_place, solve_upper_in_place};
+
+use super::contact_dynamics::{contact_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
+use super::data::Data;
+use super::error::Result;
+use super::jacobian::frame_jacobian_into;
+use super::kinematics::{frame_classical_acceleration, frame_velocity, ReferenceFrame};
+use super::kinematics_derivatives::{
+    frame_acceleration, frame_acceleration_derivatives, frame_classical_acceleration_derivatives,
+    frame_velocity_derivatives, kinematics_derivatives,
+};
+use super::model::Model;
+use super::motion::{Force, Motion};
+use super::rnea_derivatives::rnea_derivatives;
+use super::se3_tangent::jlog6;
+
+/// Derivatives of the contact accelerations and forces, and their workspace (allocated once).
+#[derive(Clone, Debug)]
+pub struct ContactDerivatives {
+    /// `∂v̇/∂q` (nv × nv, tangent space).
+    pub da_dq: DMatrix<f64>,
+    /// `∂v̇/∂v` (nv × nv).
+    pub da_dv: DMatrix<f64>,
+    /// `∂v̇/∂τ` (nv × nv) `= M⁻¹ − M⁻¹JᵀS⁻¹JM⁻¹`.
+    pub da_dtau: DMatrix<f64>,
+    /// `∂λ/∂q` (nc × nv).
+    pub df_dq: DMatrix<f64>,
+    /// `∂λ/∂v` (nc × nv).
+    pub df_dv: DMatrix<f64>,
+    /// `∂λ/∂τ` (nc × nv).
+    pub df_dtau: DMatrix<f64>,
+    rx_q: DMatrix<f64>,
+    rx_v: DMatrix<f64>,
+    c_q: DMatrix<f64>,
+    c_v: DMatrix<f64>,
+    jac: DMatrix<f64>,
+    d: [DMatrix<f64>; 4],
+    z: DVector<f64>,
+    t: DVector<f64>,
+}
+
+impl ContactDerivatives {
+    /// Allocates for `model` and `contacts`.
+    pub fn new(model: &Model, contacts: &ContactSet) -> Self {
+        let (nv, nc) = (model.nv, contacts.nc());
+        let m = |r| DMatrix::zeros(r, nv);
+        Self {
+            da_dq: m(nv),
+            da_dv: m(nv),
+            da_dtau: m(nv),
+            df_dq: m(nc),
+            df_dv: m(nc),
+            df_dtau: m(nc),
+            rx_q: m(nv),
+            rx_v: m(nv),
+            c_q: m(nc),
+            c_v: m(nc),
+            jac: m(6),
+            d: [m(6), m(6), m(6), m(6)],
+            z: DVector::zeros(nv),
+            t: DVector::zeros(nc),
+        }
+    }
+}
+
+/// The force held by contact `c` as a local spatial force of its frame.
+fn local_force(c: &RigidContact, lambda: &[f64], rotation: &Matrix3<f64>) -> Force {
+    let part = |k: usize| {
+        let f = Vector3::new(lambda[3 * k], lambda[3 * k + 1], lambda[3 * k + 2]);
+        if c.reference == ReferenceFrame::LocalWorldAligned {
+            rotation.tr_mul(&f)
+        } else {
+            f
+        }
+    };
+    match c.kind {
+        ContactKind::Point => Force::new(part(0), Vector3::zeros()),
+        ContactKind::Frame => Force::new(part(0), part(1)),
+    }
+}
+
+/// `rx_q −= ∂(J_cᵀλ_c)/∂q` for one contact (module docs); needs `data.o_s` and the placements.
+fn subtract_force_derivative(model: &Model, data: &Data, c: &RigidContact, f: &Force, dd: &mut ContactDerivatives) {
+    let of = data.o_m_f[c.frame].act_force(f);
+    let mut b = Some(model.frames[c.frame].body);
+    while let Some(i) = b {
+        let body = &model.bodies[i];
+        for k in body.idx_v..body.idx_v + body.joint.nv() {
+            let w = data.o_s[k].cross_force(&of);
+            let mut a = body.parent;
+            while let Some(j) = a {
+                let anc = &model.bodies[j];
+                for l in anc.idx_v..anc.idx_v + anc.joint.nv() {
+                    dd.rx_q[(l, k)] -= data.o_s[l].dot(&w);
+                }
+                a = anc.parent;
+            }
+        }
+        b = body.parent;
+    }
+    if c.reference == ReferenceFrame::LocalWorldAligned {
+        // τ_ext = J_localᵀ f_local(q), ∂f_local = [f]× J_ang per 3-block.
+        let blocks = c.kind.rows() / 3;
+        for k in 0..model.nv {
+            let w = Vector3::new(dd.jac[(3, k)], dd.jac[(4, k)], dd.jac[(5, k)]);
+            let df = [f.linear.cross(&w), f.angular.cross(&w)];
+            for l in 0..model.nv {
+                let mut s = 0.0;
+                for (blk, dfb) in df.iter().enumerate().take(blocks) {
+                    s += (0..3).map(|r| dd.jac[(3 * blk + r, l)] * dfb[r]).sum::<f64>();
+                }
+                dd.rx_q[(l, k)] -= s;
+            }
+        }
+    }
+}
+
+/// Rows of `∂ₓ(J v̇ + a₀)` for one contact into `c_q`, `c_v` (module docs); needs
+/// [`kinematics_derivatives`] at the solution and the local Jacobian in `dd.jac`.
+fn constraint_rows(
+    model: &Model,
+    data: &Data,
+    c: &RigidContact,
+    row: usize,
+    dd: &mut ContactDerivatives,
+) -> Result<()> {
+    let (kp, kd) = c.gains;
+    let om = data.o_m_f[c.frame];
+    let v = frame_velocity(model, data, c.frame, ReferenceFrame::Local)?;
+    let [vq, aq, av, aa] = &mut dd.d;
+    let (y, err_q): (Motion, Option<nalgebra::Matrix6<f64>>) = match c.kind {
+        ContactKind::Point => {
+            frame_classical_acceleration_derivatives(model, data, c.frame, ReferenceFrame::Local, aq, av, aa)?;
+            frame_velocity_derivatives(model, data, c.frame, ReferenceFrame::Local, vq, aa)?;
+            let a = frame_classical_acceleration(model, data, c.frame, ReferenceFrame::Local)?;
+            (Motion::new(a.linear + v.linear * kd, Vector3::zeros()), None)
+        }
+        ContactKind::Frame => {
+            frame_acceleration_derivatives(model, data, c.frame, ReferenceFrame::Local, vq, aq, av, aa)?;
+            let a = frame_acceleration(model, data, c.frame, ReferenceFrame::Local)?;
+            let err = super::se3_tangent::log6(&c.target.inv_compose(&om));
+            (a + v * kd + err * kp, Some(jlog6(&c.target.inv_compose(&om))))
+        }
+    };
+    let n = c.kind.rows();
+    let world = c.reference == ReferenceFrame::LocalWorldAligned;
+    let pos_err = om.rotation.tr_mul(&(om.translation - c.target.translation));
+    let yv = y.to_vector6();
+    for k in 0..model.nv {
+        let jk = nalgebra::Vector6::from_fn(|r, _| dd.jac[(r, k)]);
+        let mut dq = nalgebra::Vector6::from_fn(|r, _| aq[(r, k)] + kd * vq[(r, k)]);
+        let mut dv = nalgebra::Vector6::from_fn(|r, _| av[(r, k)] + kd * jk[r]);
+        let w = Vector3::new(jk[3], jk[4], jk[5]);
+        match (c.kind, err_q.as_ref()) {
+            (ContactKind::Frame, Some(jl)) => dq += jl * jk * kp,
+            _ if !world => {
+                let lin = Vector3::new(jk[0], jk[1], jk[2]) + pos_err.cross(&w);
+                dq.fixed_rows_mut::<3>(0).axpy(kp, &lin, 1.0);
+            }
+            _ => {}
+        }
+        if world {
+            for blk in 0..n / 3 {
+                let yb = Vector3::new(yv[3 * blk], yv[3 * blk + 1], yv[3 * blk + 2]);
+                let turned = om.rotation * (dq.fixed_rows::<3>(3 * blk) - yb.cross(&w));
+                dq.fixed_rows_mut::<3>(3 * blk).copy_from(&turned);
+                let dvb = om.rotation * dv.fixed_rows::<3>(3 * blk);
+                dv.fixed_rows_mut::<3>(3 * blk).copy_from(&dvb);
+            }
+            if c.kind == ContactKind::Point {
+                let lin = om.rotation * Vector3::new(jk[0], jk[1], jk[2]);
+                dq.fixed_rows_mut::<3>(0).axpy(kp, &lin, 1.0);
+            }
+        }
+        for r in 0..n {
+            dd.c_q[(row + r, k)] = dq[r];
+            dd.c_v[(row + r, k)] = dv[r];
+        }
+    }
+    Ok(())
+}
+
+/// Solves the differentiated KKT system column by column (module docs): `rhs₁` is `−rx` (or `I`
+/// for `τ`), `rhs₂` is `−c` (or `0`).
+fn solve_columns(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, which: usize) {
+    let (nv, nc) = (model.nv, cd.force.len());
+    for col in 0..nv {
+        for i in 0..nv {
+            dd.z[i] = match which {
+                0 => -dd.rx_q[(i, col)],
+                1 => -dd.rx_v[(i, col)],
+                _ => f64::from(u8::from(i == col)),
+            };
+        }
+        for r in 0..nc {
+            dd.t[r] = match which {
+                0 => -dd.c_q[(r, col)],
+                1 => -dd.c_v[(r, col)],
+                _ => 0.0,
+            };
+        }
+        solve_lower_in_place(cd.mass_factor.as_slice(), nv, dd.z.as_mut_slice());
+        dd.t.gemv_tr(-1.0, &cd.y, &dd.z, 1.0);
+        solve_in_place(cd.schur_factor.as_slice(), nc, dd.t.as_mut_slice());
+        dd.z.gemv(1.0, &cd.y, &dd.t, 1.0);
+        solve_upper_in_place(cd.mass_factor.as_slice(), nv, dd.z.as_mut_slice());
+        let (da, df) = match which {
+            0 => (&mut dd.da_dq, &mut dd.df_dq),
+            1 => (&mut dd.da_dv, &mut dd.df_dv),
+            _ => (&mut dd.da_dtau, &mut dd.df_dtau),
+        };
+        da.column_mut(col).copy_from(&dd.z);
+        df.column_mut(col).copy_from(&dd.t);
+    }
+}
+
+/// Runs [`contact_dynamics`] at `(q, v, τ)` (results in `cd`) and writes the derivatives of `v̇` and
+/// `λ` into `dd` (module docs). `data` is left with the frame-derivative quantities at the solution.
+#[allow(clippy::too_many_arguments)]
+pub fn contact_dynamics_derivatives(
+    model: &Model,
+    data: &mut Data,
+    contacts: &ContactSet,
+    cd: &mut ContactData,
+    dd: &mut ContactDerivatives,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> Result<()> {
+    contact_dynamics(model, data, contacts, cd, q, v, tau)?;
+    let cd: &ContactData = cd;
+    let a = cd.solution.as_slice();
+    rnea_derivatives(model, data, q, v, a)?;
+    dd.rx_q.copy_from(&data.dtau_dq);
+    dd.rx_v.copy_from(&data.dtau_dv);
+    for (k, c) in contacts.contacts().iter().enumerate() {
+        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
+        let off = contacts.offset(k);
+        let f = local_force(c, &cd.force.as_slice()[off..off + c.kind.rows()], &data.o_m_f[c.frame].rotation);
+        subtract_force_derivative(model, data, c, &f, dd);
+    }
+    kinematics_derivatives(model, data, q, v, a)?;
+    for (k, c) in contacts.contacts().iter().enumerate() {
+        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
+        constraint_rows(model, data, c, contacts.offset(k), dd)?;
+    }
+    for which in 0..3 {
+        solve_columns(model, cd, dd, which);
+    }
+    Ok(())
+}
