@@ -345,3 +345,69 @@ fn contact_derivatives_match_finite_differences() {
         }
     }
 }
+
+/// Central differences of `(v⁺, Λ)` along `q ⊕ δ` and `v⁻ + δ` (impulse dynamics are smooth in
+/// both; same tolerance rule as above).
+#[test]
+fn impulse_derivatives_match_finite_differences() {
+    use ocp_models::multibody::{impulse_dynamics_derivatives, ContactDerivatives};
+    use ContactKind::*;
+    use ReferenceFrame::*;
+    let model = quadruped_tree();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let nv = model.nv;
+    let h = 1e-5;
+    let sets = [
+        vec![(0, Point, Local), (3, Point, LocalWorldAligned)],
+        vec![(1, Frame, Local), (2, Point, Local)],
+        vec![(2, Frame, LocalWorldAligned)],
+    ];
+    for kinds in &sets {
+        let set = contacts(&model, kinds, (0.0, 0.0));
+        let mut cd = ContactData::new(&model, &set);
+        let mut dd = ContactDerivatives::new(&model, &set);
+        let nc = set.nc();
+        for e in [0.0, 0.3] {
+            for _ in 0..4 {
+                let (q, v, _) = random_state(&model, &mut rng);
+                impulse_dynamics_derivatives(&model, &mut data, &set, &mut cd, &mut dd, &q, &v, e).unwrap();
+                let mut eval = |q: &[f64], v: &[f64]| {
+                    impulse_dynamics(&model, &mut data, &set, &mut cd, q, v, e).unwrap();
+                    let mut out = cd.solution.as_slice().to_vec();
+                    out.extend_from_slice(cd.force.as_slice());
+                    out
+                };
+                for (which, analytic_a, analytic_f) in [(0, &dd.da_dq, &dd.df_dq), (1, &dd.da_dv, &dd.df_dv)] {
+                    let mut fd = DMatrix::zeros(nv + nc, nv);
+                    for k in 0..nv {
+                        let mut pm = [vec![], vec![]];
+                        for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
+                            let (mut qq, mut vv) = (q.clone(), v.clone());
+                            if which == 0 {
+                                let mut dq = vec![0.0; nv];
+                                dq[k] = sign * h;
+                                integrate(&model, &q, &dq, 1.0, &mut qq).unwrap();
+                            } else {
+                                vv[k] += sign * h;
+                            }
+                            pm[s] = eval(&qq, &vv);
+                        }
+                        for r in 0..nv + nc {
+                            fd[(r, k)] = (pm[0][r] - pm[1][r]) / (2.0 * h);
+                        }
+                    }
+                    let mut analytic = DMatrix::zeros(nv + nc, nv);
+                    analytic.rows_mut(0, nv).copy_from(analytic_a);
+                    analytic.rows_mut(nv, nc).copy_from(analytic_f);
+                    let err = (&analytic - &fd).amax();
+                    let scale = 1.0 + fd.amax();
+                    assert!(
+                        err <= 1e-5 * scale,
+                        "impulse {kinds:?} e {e}, wrt {which}: error {err:e}, scale {scale:e}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -19,21 +19,24 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use ocp_core::cholesky::{solve_in_place, solve_lower_in_place, solve_upper_in_place};
 
-use super::contact_dynamics::{contact_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
+use super::contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 use super::data::Data;
 use super::error::Result;
 use super::jacobian::frame_jacobian_into;
-use super::kinematics::{frame_classical_acceleration, frame_velocity, ReferenceFrame};
+use super::kinematics::{forward_pass, frame_classical_acceleration, frame_velocity, ReferenceFrame};
 use super::kinematics_derivatives::{
     frame_acceleration, frame_acceleration_derivatives, frame_classical_acceleration_derivatives,
     frame_velocity_derivatives, kinematics_derivatives,
 };
 use super::model::Model;
 use super::motion::{Force, Motion};
-use super::rnea_derivatives::rnea_derivatives;
+use super::rnea_derivatives::{backward_pass, rnea_derivatives};
 use super::se3_tangent::jlog6;
+use super::world::{world_motion_pass, world_subspaces};
 
-/// Derivatives of the contact accelerations and forces, and their workspace (allocated once).
+/// Derivatives of the contact accelerations and forces (or, from [`impulse_dynamics_derivatives`],
+/// of the post-impact velocities and impulses: then the `a` fields hold `∂v⁺`, `da_dv`/`df_dv`
+/// are taken with respect to `v⁻` and the `τ` fields are unused), and their workspace.
 #[derive(Clone, Debug)]
 pub struct ContactDerivatives {
     /// `∂v̇/∂q` (nv × nv, tangent space).
@@ -55,6 +58,8 @@ pub struct ContactDerivatives {
     jac: DMatrix<f64>,
     d: [DMatrix<f64>; 4],
     z: DVector<f64>,
+    w: DVector<f64>,
+    zero_v: DVector<f64>,
     t: DVector<f64>,
 }
 
@@ -77,6 +82,8 @@ impl ContactDerivatives {
             jac: m(6),
             d: [m(6), m(6), m(6), m(6)],
             z: DVector::zeros(nv),
+            w: DVector::zeros(nv),
+            zero_v: DVector::zeros(nv),
             t: DVector::zeros(nc),
         }
     }
@@ -199,6 +206,30 @@ fn constraint_rows(
     Ok(())
 }
 
+/// Rows of `∂(J w)/∂q` at fixed `w` for one contact into `c_q` (local twist derivatives at the
+/// velocity `w` given to [`kinematics_derivatives`]; world-aligned rows `R(∂y − [y]× J_ang)`).
+fn velocity_rows(model: &Model, data: &Data, c: &RigidContact, row: usize, dd: &mut ContactDerivatives) -> Result<()> {
+    let [vq, vv, ..] = &mut dd.d;
+    frame_velocity_derivatives(model, data, c.frame, ReferenceFrame::Local, vq, vv)?;
+    let y = frame_velocity(model, data, c.frame, ReferenceFrame::Local)?.to_vector6();
+    let r = data.o_m_f[c.frame].rotation;
+    let n = c.kind.rows();
+    for k in 0..model.nv {
+        let w = Vector3::new(dd.jac[(3, k)], dd.jac[(4, k)], dd.jac[(5, k)]);
+        for blk in 0..n / 3 {
+            let mut d = Vector3::new(vq[(3 * blk, k)], vq[(3 * blk + 1, k)], vq[(3 * blk + 2, k)]);
+            if c.reference == ReferenceFrame::LocalWorldAligned {
+                let yb = Vector3::new(y[3 * blk], y[3 * blk + 1], y[3 * blk + 2]);
+                d = r * (d - yb.cross(&w));
+            }
+            for i in 0..3 {
+                dd.c_q[(row + 3 * blk + i, k)] = d[i];
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Solves the differentiated KKT system column by column (module docs): `rhs₁` is `−rx` (or `I`
 /// for `τ`), `rhs₂` is `−c` (or `0`).
 fn solve_columns(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, which: usize) {
@@ -264,6 +295,57 @@ pub fn contact_dynamics_derivatives(
         constraint_rows(model, data, c, contacts.offset(k), dd)?;
     }
     for which in 0..3 {
+        solve_columns(model, cd, dd, which);
+    }
+    Ok(())
+}
+
+/// Runs [`impulse_dynamics`] at `(q, v⁻)` with restitution `e` (results in `cd`) and writes the
+/// derivatives of `v⁺` and `Λ` with respect to `q` (tangent) and `v⁻` into `dd` (`da_dq`, `da_dv`,
+/// `df_dq`, `df_dv`). From `M(v⁺ − v⁻) − JᵀΛ = 0` and `J(v⁺ + e v⁻) = 0`:
+/// `r₁ = −∂_q(M Δv) + ∂_q(JᵀΛ)`, `r₂ = −∂_q(J w)` with `Δv = v⁺ − v⁻`, `w = v⁺ + e v⁻`
+/// (`∂_q(M Δv)` is the gravity-free RNEA derivative at zero velocity and acceleration `Δv`), and
+/// `r₁ = M`, `r₂ = −e J` for `v⁻`.
+pub fn impulse_dynamics_derivatives(
+    model: &Model,
+    data: &mut Data,
+    contacts: &ContactSet,
+    cd: &mut ContactData,
+    dd: &mut ContactDerivatives,
+    q: &[f64],
+    v_minus: &[f64],
+    restitution: f64,
+) -> Result<()> {
+    impulse_dynamics(model, data, contacts, cd, q, v_minus, restitution)?;
+    let cd: &ContactData = cd;
+    let nv = model.nv;
+    for i in 0..nv {
+        dd.z[i] = cd.solution[i] - v_minus[i];
+        dd.w[i] = cd.solution[i] + restitution * v_minus[i];
+    }
+    dd.zero_v.fill(0.0);
+    forward_pass(model, data, q, None, None, Motion::zero())?;
+    world_subspaces(model, data);
+    world_motion_pass(model, data, dd.zero_v.as_slice(), Some(dd.z.as_slice()), false);
+    backward_pass(model, data, true);
+    dd.rx_q.copy_from(&data.dtau_dq);
+    for (k, c) in contacts.contacts().iter().enumerate() {
+        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
+        let off = contacts.offset(k);
+        let f = local_force(c, &cd.force.as_slice()[off..off + c.kind.rows()], &data.o_m_f[c.frame].rotation);
+        subtract_force_derivative(model, data, c, &f, dd);
+    }
+    // ∂v̇ rows for v⁻: r₁ = M, r₂ = −eJ, stored negated.
+    dd.rx_v.copy_from(&data.mass_matrix);
+    dd.rx_v.neg_mut();
+    dd.c_v.copy_from(&cd.jacobian);
+    dd.c_v *= restitution;
+    kinematics_derivatives(model, data, q, dd.w.as_slice(), dd.zero_v.as_slice())?;
+    for (k, c) in contacts.contacts().iter().enumerate() {
+        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
+        velocity_rows(model, data, c, contacts.offset(k), dd)?;
+    }
+    for which in 0..2 {
         solve_columns(model, cd, dd, which);
     }
     Ok(())
