@@ -1,14 +1,19 @@
 //! The built-in Solo-12 description against the reference URDF (`shared/data/solo12.urdf`), when present.
 //!
-//! The URDF is converted into a [`Model`] with the generic [`ModelBuilder`] (fixed links merged into their
-//! parent, as Pinocchio does), then every body (parent, joint placement, axis, mass, CoM, inertia) and
-//! every foot frame is compared with [`solo12()`]. The file is not needed at run time: if it is absent
-//! the test prints a message and returns.
+//! The URDF is read by the framework's loader ([`model_from_urdf_file`] with a free-flyer root), then
+//! every body (name, parent, joint, placement, axis, mass, CoM, inertia) and every frame of
+//! [`solo12()`] is compared, and forward kinematics, RNEA and CRBA agree to 1e-12 at 20 random
+//! states. The file is not needed at run time: if it is absent the test prints a message and returns.
 
 use std::path::PathBuf;
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use quadruped::robot::{solo12, JointLimits, JointSpec, JointType, Model, ModelBuilder, Se3, SpatialInertia};
+use ocp_models::multibody::urdf::{model_from_urdf_file, RootJoint};
+use quadruped::robot::solo12::{EFFORT_LIMIT, FOOT_FRAMES, LEG_NAMES};
+use quadruped::robot::{crba, forward_kinematics, rnea, solo12, Data, JointType, Model};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const TOL: f64 = 1e-12;
 
 fn urdf_path() -> Option<PathBuf> {
     let candidates = [
@@ -19,97 +24,95 @@ fn urdf_path() -> Option<PathBuf> {
     candidates.into_iter().flatten().find(|p| p.is_file())
 }
 
-fn pose(p: &urdf_rs::Pose) -> Se3 {
-    let r = Rotation3::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]);
-    Se3::new(*r.matrix(), Vector3::new(p.xyz[0], p.xyz[1], p.xyz[2]))
-}
-
-fn inertia(l: &urdf_rs::Link) -> SpatialInertia {
-    let i = &l.inertial.inertia;
-    let m = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    let o = pose(&l.inertial.origin);
-    SpatialInertia::new(l.inertial.mass.value, o.translation, o.rotation * m * o.rotation.transpose()).unwrap()
-}
-
-/// Generic URDF → Model conversion (revolute and fixed joints; the root link becomes the free-flyer).
-fn model_from_urdf(robot: &urdf_rs::Robot) -> Model {
-    let children: std::collections::HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let root = robot.links.iter().find(|l| !children.contains(l.name.as_str())).unwrap();
-    let mut b = ModelBuilder::new(&robot.name, &root.name, inertia(root));
-    // Depth-first in file order from the root (Pinocchio's order).
-    fn visit(robot: &urdf_rs::Robot, b: &mut ModelBuilder, parent: &str) {
-        for j in robot.joints.iter().filter(|j| j.parent.link == parent) {
-            let child = robot.links.iter().find(|l| l.name == j.child.link).unwrap();
-            match j.joint_type {
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                    b.add_joint(JointSpec {
-                        joint_name: &j.name,
-                        body_name: &child.name,
-                        parent,
-                        placement: pose(&j.origin),
-                        joint: JointType::Revolute { axis: Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]) },
-                        inertia: inertia(child),
-                        limits: JointLimits::effort(j.limit.effort),
-                    })
-                    .unwrap();
-                }
-                urdf_rs::JointType::Fixed => {
-                    b.add_fixed_link(&child.name, parent, pose(&j.origin), inertia(child)).unwrap();
-                }
-                _ => panic!("unsupported joint type in {}", j.name),
-            }
-            visit(robot, b, &child.name);
-        }
-    }
-    visit(robot, &mut b, &root.name);
-    b.build()
-}
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12
+/// The URDF's model, or `None` (with a message) when the file is absent.
+fn reference() -> Option<Model> {
+    let Some(path) = urdf_path() else {
+        println!("SKIPPED: reference solo12.urdf not found (set SOLO12_URDF); nothing compared");
+        return None;
+    };
+    println!("comparing with {}", path.display());
+    Some(model_from_urdf_file(&path, RootJoint::FreeFlyer).expect("load solo12.urdf"))
 }
 
 #[test]
 fn built_in_description_matches_reference_urdf() {
-    let Some(path) = urdf_path() else {
-        println!("SKIPPED: reference solo12.urdf not found (set SOLO12_URDF); nothing compared");
-        return;
-    };
-    let robot = urdf_rs::read_file(&path).expect("parse URDF");
-    let reference = model_from_urdf(&robot);
+    let Some(reference) = reference() else { return };
     let ours = solo12();
-    println!("comparing with {}", path.display());
-    assert_eq!(reference.nq, ours.nq);
+    assert_eq!((reference.nq, reference.nv), (ours.nq, ours.nv));
     assert_eq!(reference.bodies.len(), ours.bodies.len());
-    assert!(close(reference.total_mass(), ours.total_mass()));
-    assert!((ours.total_mass() - 2.50000279).abs() < 1e-12);
-    let ref_joints: Vec<&str> = reference.joint_names().collect();
-    let our_joints: Vec<&str> = ours.joint_names().collect();
-    assert_eq!(ref_joints, our_joints, "joint order");
-    for rb in &reference.bodies {
-        let ob = &ours.bodies[ours.body_id(&rb.name).unwrap()];
-        let pname = |m: &Model, p: Option<usize>| p.map(|i| m.bodies[i].name.clone());
+    assert!((reference.total_mass() - ours.total_mass()).abs() <= TOL);
+    assert!((ours.total_mass() - 2.50000279).abs() < TOL);
+    let pname = |m: &Model, p: Option<usize>| p.map(|i| m.bodies[i].name.clone());
+    for (rb, ob) in reference.bodies.iter().zip(&ours.bodies) {
+        assert_eq!((&rb.name, &rb.joint_name), (&ob.name, &ob.joint_name), "body order");
         assert_eq!(pname(&reference, rb.parent), pname(&ours, ob.parent), "{} parent", rb.name);
-        assert_eq!(rb.joint_name, ob.joint_name);
         assert_eq!((rb.idx_q, rb.idx_v), (ob.idx_q, ob.idx_v));
         match (rb.joint, ob.joint) {
-            (JointType::Revolute { axis: a }, JointType::Revolute { axis: b }) => assert!((a - b).norm() < 1e-15),
+            (JointType::Revolute { axis: a }, JointType::Revolute { axis: b }) => assert!((a - b).norm() <= TOL),
             (JointType::FreeFlyer, JointType::FreeFlyer) => {}
             _ => panic!("{} joint type differs", rb.name),
         }
-        assert!((rb.placement.translation - ob.placement.translation).norm() < 1e-15, "{} origin", rb.name);
-        assert!((rb.placement.rotation - ob.placement.rotation).abs().max() < 1e-15);
+        assert!((rb.placement.translation - ob.placement.translation).norm() <= TOL, "{} origin", rb.name);
+        assert!((rb.placement.rotation - ob.placement.rotation).abs().max() <= TOL, "{} rotation", rb.name);
         let (ri, oi) = (&rb.inertia, &ob.inertia);
-        assert!(close(ri.mass, oi.mass), "{} mass", rb.name);
-        assert!((ri.com - oi.com).norm() < 1e-12, "{} com {:?} vs {:?}", rb.name, ri.com, oi.com);
-        assert!((ri.inertia - oi.inertia).abs().max() < 1e-12, "{} inertia", rb.name);
+        assert!((ri.mass - oi.mass).abs() <= TOL, "{} mass", rb.name);
+        assert!((ri.com - oi.com).norm() <= TOL, "{} com {:?} vs {:?}", rb.name, ri.com, oi.com);
+        assert!((ri.inertia - oi.inertia).abs().max() <= TOL, "{} inertia", rb.name);
     }
-    for name in quadruped::robot::solo12::FOOT_FRAMES {
-        let rf = &reference.frames[reference.frame_id(name).unwrap()];
-        let of = &ours.frames[ours.frame_id(name).unwrap()];
-        assert_eq!(reference.bodies[rf.body].name, ours.bodies[of.body].name);
-        assert!((rf.placement.translation - of.placement.translation).norm() < 1e-15);
+    // Every built-in frame (links, feet) is in the URDF's model, on the same body and in the same place.
+    for of in &ours.frames {
+        let rf = &reference.frames[reference.frame_id(&of.name).unwrap()];
+        assert_eq!(reference.bodies[rf.body].name, ours.bodies[of.body].name, "frame {}", of.name);
+        assert!((rf.placement.translation - of.placement.translation).norm() <= TOL, "frame {}", of.name);
+        assert!((rf.placement.rotation - of.placement.rotation).abs().max() <= TOL, "frame {}", of.name);
     }
-    // The URDF lists placeholder effort limits (1000); the built-in model uses the actuator figure.
-    assert!(ours.effort_limits().all(|e| e == quadruped::robot::solo12::EFFORT_LIMIT));
+    // The URDF's model also has a frame per joint: the 12 revolute joints, the ankles and the root.
+    for leg in LEG_NAMES {
+        for joint in ["HAA", "HFE", "KFE", "ANKLE"] {
+            assert!(reference.frame_id(&format!("{leg}_{joint}")).is_ok(), "frame {leg}_{joint}");
+        }
+    }
+    assert!(reference.frame_id("root_joint").is_ok());
+    // The URDF lists placeholder limits (±10 rad, 1000 rad/s, 1000 N·m); the built-in model uses the
+    // actuator figure.
+    for b in &reference.bodies[1..] {
+        let l = b.limits;
+        assert_eq!((l.lower, l.upper, l.velocity, l.effort), (-10.0, 10.0, 1000.0, 1000.0), "{} limits", b.joint_name);
+    }
+    assert!(ours.effort_limits().all(|e| e == EFFORT_LIMIT));
+}
+
+#[test]
+fn urdf_model_gives_the_same_kinematics_and_dynamics() {
+    let Some(reference) = reference() else { return };
+    let ours = solo12();
+    let (mut dr, mut d_ours) = (Data::new(&reference), Data::new(&ours));
+    let frames: Vec<(usize, usize)> =
+        ours.frames.iter().enumerate().map(|(i, f)| (reference.frame_id(&f.name).unwrap(), i)).collect();
+    assert!(FOOT_FRAMES.iter().all(|f| ours.frame_id(f).is_ok()));
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    for _ in 0..20 {
+        let mut q: Vec<f64> =
+            (0..ours.nq).map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)).collect();
+        let quat: Vec<f64> = (0..4).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for k in 0..4 {
+            q[3 + k] = quat[k] / norm;
+        }
+        let v: Vec<f64> = (0..ours.nv).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let a: Vec<f64> = (0..ours.nv).map(|_| rng.random_range(-3.0..3.0)).collect();
+        forward_kinematics(&reference, &mut dr, &q).unwrap();
+        forward_kinematics(&ours, &mut d_ours, &q).unwrap();
+        for &(r, o) in &frames {
+            let (mr, mo) = (&dr.o_m_f[r], &d_ours.o_m_f[o]);
+            assert!((mr.translation - mo.translation).norm() <= TOL, "FK of {}", ours.frames[o].name);
+            assert!((mr.rotation - mo.rotation).abs().max() <= TOL, "FK of {}", ours.frames[o].name);
+        }
+        let tau_r = rnea(&reference, &mut dr, &q, &v, &a).unwrap().clone();
+        let tau_o = rnea(&ours, &mut d_ours, &q, &v, &a).unwrap();
+        assert!((&tau_r - tau_o).amax() <= TOL, "RNEA: {}", (&tau_r - tau_o).amax());
+        let m_r = crba(&reference, &mut dr, &q).unwrap().clone();
+        let m_o = crba(&ours, &mut d_ours, &q).unwrap();
+        assert!((&m_r - m_o).amax() <= TOL, "CRBA: {}", (&m_r - m_o).amax());
+    }
 }

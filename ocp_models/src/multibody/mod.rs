@@ -39,6 +39,7 @@
 //! | derivatives of contact and impulse dynamics | `contact_derivatives.rs` | [`contact_dynamics_derivatives`], [`impulse_dynamics_derivatives`], [`ContactDerivatives`] |
 //! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
 //! | errors | `error.rs` | [`MultibodyError`] |
+//! | models from URDF files | `urdf/` | [`model_from_urdf_str`], [`model_from_urdf_file`], [`RootJoint`], [`UrdfError`] |
 //!
 //! All algorithms write into a preallocated [`Data`] and return [`MultibodyError`] instead of
 //! panicking.
@@ -71,6 +72,7 @@ mod se3_tangent;
 mod spatial_matrix;
 mod state;
 mod world;
+pub mod urdf;
 
 pub use aba::aba;
 pub use aba_derivatives::aba_derivatives;
@@ -101,3 +103,4 @@ pub use rnea_derivatives::rnea_derivatives;
 pub use se3::{exp3, log3, skew, Se3};
 pub use se3_tangent::{adjoint, jexp3, jexp3_inverse, jexp6, jlog6, log6};
 pub use state::MultibodyState;
+pub use urdf::{model_from_urdf_file, model_from_urdf_str, RootJoint, UrdfError};
