@@ -87,8 +87,13 @@ pub struct Data {
     pub aba_dinv: Vec<f64>,
     /// `u_i = τ_i − oS_iᵀ p^A_i` of the one-DoF joints (ABA).
     pub aba_uu: Vec<f64>,
-    /// M⁻¹ workspace: one 6 × nv block per body (column-major, body after body).
-    pub minv_work: Vec<f64>,
+    /// M⁻¹ workspace: nv spatial vectors per body (body after body).
+    pub minv_work: Vec<Vector6<f64>>,
+    /// Velocity coordinates of each body's subtree (itself included), body after body; those of
+    /// body `i` are `subtree_v[subtree_v_start[i]..subtree_v_start[i + 1]]`.
+    pub subtree_v: Vec<usize>,
+    /// Offsets into [`Data::subtree_v`] (nb + 1 entries).
+    pub subtree_v_start: Vec<usize>,
 }
 
 impl Data {
@@ -132,7 +137,29 @@ impl Data {
             aba_u: vec![Vector6::zeros(); nb],
             aba_dinv: vec![0.0; nb],
             aba_uu: vec![0.0; nb],
-            minv_work: vec![0.0; 6 * nv * nb],
+            minv_work: vec![Vector6::zeros(); nv * nb],
+            subtree_v: Vec::new(),
+            subtree_v_start: Vec::with_capacity(nb + 1),
         }
+        .with_subtrees(model)
+    }
+
+    fn with_subtrees(mut self, model: &Model) -> Self {
+        self.subtree_v_start.push(0);
+        for i in 0..model.bodies.len() {
+            for (j, body) in model.bodies.iter().enumerate() {
+                if model.is_ancestor(i, j) {
+                    self.subtree_v.extend(body.idx_v..body.idx_v + body.joint.nv());
+                }
+            }
+            self.subtree_v_start.push(self.subtree_v.len());
+        }
+        self
+    }
+
+    /// Velocity coordinates of the subtree rooted at body `i` (its own included).
+    #[inline]
+    pub fn subtree_coordinates(&self, i: usize) -> &[usize] {
+        &self.subtree_v[self.subtree_v_start[i]..self.subtree_v_start[i + 1]]
     }
 }

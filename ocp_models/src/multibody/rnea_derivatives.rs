@@ -22,20 +22,18 @@
 
 use super::data::Data;
 use super::error::{check_vec, Result};
-use super::kinematics::forward_pass;
 use super::model::Model;
-use super::motion::Motion;
 use super::spatial_matrix::{dot6, inertia_matrix_in, inertia_variation, mul_motion, tr_mul_motion};
-use super::world::{world_motion_pass, world_subspaces};
+use super::world::{body_placements, world_motion_pass, world_subspaces};
 
 /// Computes `∂τ/∂q` into `data.dtau_dq`, `∂τ/∂v` into `data.dtau_dv` and `∂τ/∂v̇ = M(q)` into
 /// `data.mass_matrix` (full, symmetric), at `(q, v, v̇ = a)`; also writes `τ = RNEA(q, v, a)` into
-/// `data.tau` and leaves the placements and the world quantities `data.o_s`, `ov`, `oa`, `o_f`.
+/// `data.tau` and leaves the body placements (not the frames') and the world quantities `data.o_s`, `ov`, `oa`, `o_f`.
 ///
 /// With a floating base, the base columns of `∂τ/∂q` depend on gravity only (moving the whole robot
 /// leaves its body-frame velocities and accelerations unchanged).
 pub fn rnea_derivatives(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) -> Result<()> {
-    forward_pass(model, data, q, None, None, Motion::zero())?;
+    body_placements(model, data, q)?;
     check_vec("v", v, model.nv)?;
     check_vec("a", a, model.nv)?;
     world_subspaces(model, data);
@@ -67,9 +65,11 @@ pub(crate) fn backward_pass(model: &Model, data: &mut Data, with_mass: bool) {
             body_column(model, data, i, j, with_mass);
         }
         if let Some(p) = body.parent {
-            let (y, dy, f) = (data.o_ycrb[i], data.do_ycrb[i], data.o_f[i]);
-            data.o_ycrb[p] += y;
-            data.do_ycrb[p] += dy;
+            let (head, tail) = data.o_ycrb.split_at_mut(i);
+            head[p] += &tail[0];
+            let (head, tail) = data.do_ycrb.split_at_mut(i);
+            head[p] += &tail[0];
+            let f = data.o_f[i];
             data.o_f[p] += f;
         }
     }

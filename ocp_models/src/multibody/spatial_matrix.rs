@@ -21,10 +21,31 @@ fn skew_mul(x: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
 }
 
 /// The 6×6 matrix of `I` expressed in frame `a`, given `aMb` (`X* I X⁻¹`):
-/// `[[m E, −m[c]×], [m[c]×, I_c − m[c]×[c]×]]` with `c` and `I_c` moved to `a`.
+/// `[[m E, −m[c]×], [m[c]×, R I_c Rᵀ + m(|c|² E − c cᵀ)]]` with `c = R c_b + t` (since
+/// `−[c]×[c]× = |c|² E − c cᵀ`).
 #[inline]
 pub(crate) fn inertia_matrix_in(inertia: &SpatialInertia, x: &Se3) -> Matrix6<f64> {
-    inertia.transformed(x).to_matrix()
+    let m = inertia.mass;
+    let c = x.act_point(&inertia.com);
+    let mc = c * m;
+    let ri = x.rotation * inertia.inertia;
+    let rot = ri * x.rotation.transpose();
+    let c2 = c.norm_squared();
+    let mut out = Matrix6::zeros();
+    for r in 0..3 {
+        out[(r, r)] = m;
+        for k in 0..3 {
+            let d = if r == k { c2 } else { 0.0 };
+            out[(r + 3, k + 3)] = rot[(r, k)] + m * (d - c[r] * c[k]);
+        }
+    }
+    // m[c]× in the lower-left block, its transpose −m[c]× in the upper-right one.
+    let s = [(3, 1, -mc.z), (3, 2, mc.y), (4, 0, mc.z), (4, 2, -mc.x), (5, 0, -mc.y), (5, 1, mc.x)];
+    for (r, k, val) in s {
+        out[(r, k)] = val;
+        out[(k, r)] = val;
+    }
+    out
 }
 
 /// `crf(m)·Y` blockwise: `[[W Y₁₁, W Y₁₂], [V Y₁₁ + W Y₂₁, V Y₁₂ + W Y₂₂]]`, `W = [ω]×`, `V = [v]×`.
