@@ -22,9 +22,9 @@ use super::world::{body_placements, root_motion, world_acceleration, world_subsp
 /// Forward dynamics by ABA; `v̇` written into `data.ddq` and returned.
 ///
 /// `tau` is the full generalised force (length nv; with a floating base its first six entries are a
-/// base wrench in base axes). Also leaves the body placements (not the frames'), `data.o_s`, the world twists `data.ov`, the
-/// world accelerations `data.oa` (gravity offset included) and the `data.aba_*` factors. Agrees with
-/// [`super::forward_dynamics`] (CRBA + Cholesky) to round-off.
+/// base wrench in base axes). Also leaves the body placements (not the frames'), `data.o_s`, the
+/// world twists `data.ov`, the world accelerations `data.oa` (gravity offset included) and the
+/// `data.aba_*` factors. Agrees with [`super::forward_dynamics`] (CRBA + Cholesky) to round-off.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64]) -> Result<&'a DVector<f64>> {
     check_vec("tau", tau, model.nv)?;
     body_placements(model, data, q)?;

@@ -94,6 +94,11 @@ pub struct Data {
     pub subtree_v: Vec<usize>,
     /// Offsets into [`Data::subtree_v`] (nb + 1 entries).
     pub subtree_v_start: Vec<usize>,
+    /// Velocity coordinates of each body's strict ancestors, body after body (offsets in
+    /// [`Data::ancestor_v_start`]).
+    pub ancestor_v: Vec<usize>,
+    /// Offsets into [`Data::ancestor_v`] (nb + 1 entries).
+    pub ancestor_v_start: Vec<usize>,
 }
 
 impl Data {
@@ -140,19 +145,26 @@ impl Data {
             minv_work: vec![Vector6::zeros(); nv * nb],
             subtree_v: Vec::new(),
             subtree_v_start: Vec::with_capacity(nb + 1),
+            ancestor_v: Vec::new(),
+            ancestor_v_start: Vec::with_capacity(nb + 1),
         }
-        .with_subtrees(model)
+        .with_topology(model)
     }
 
-    fn with_subtrees(mut self, model: &Model) -> Self {
+    fn with_topology(mut self, model: &Model) -> Self {
         self.subtree_v_start.push(0);
+        self.ancestor_v_start.push(0);
         for i in 0..model.bodies.len() {
             for (j, body) in model.bodies.iter().enumerate() {
+                let dofs = body.idx_v..body.idx_v + body.joint.nv();
                 if model.is_ancestor(i, j) {
-                    self.subtree_v.extend(body.idx_v..body.idx_v + body.joint.nv());
+                    self.subtree_v.extend(dofs);
+                } else if model.is_ancestor(j, i) {
+                    self.ancestor_v.extend(dofs);
                 }
             }
             self.subtree_v_start.push(self.subtree_v.len());
+            self.ancestor_v_start.push(self.ancestor_v.len());
         }
         self
     }
@@ -161,5 +173,11 @@ impl Data {
     #[inline]
     pub fn subtree_coordinates(&self, i: usize) -> &[usize] {
         &self.subtree_v[self.subtree_v_start[i]..self.subtree_v_start[i + 1]]
+    }
+
+    /// Velocity coordinates of the strict ancestors of body `i`.
+    #[inline]
+    pub fn ancestor_coordinates(&self, i: usize) -> &[usize] {
+        &self.ancestor_v[self.ancestor_v_start[i]..self.ancestor_v_start[i + 1]]
     }
 }

@@ -28,7 +28,8 @@ use super::world::{body_placements, world_motion_pass, world_subspaces};
 
 /// Computes `∂τ/∂q` into `data.dtau_dq`, `∂τ/∂v` into `data.dtau_dv` and `∂τ/∂v̇ = M(q)` into
 /// `data.mass_matrix` (full, symmetric), at `(q, v, v̇ = a)`; also writes `τ = RNEA(q, v, a)` into
-/// `data.tau` and leaves the body placements (not the frames') and the world quantities `data.o_s`, `ov`, `oa`, `o_f`.
+/// `data.tau` and leaves the body placements (not the frames') and the world quantities `data.o_s`,
+/// `ov`, `oa`, `o_f`.
 ///
 /// With a floating base, the base columns of `∂τ/∂q` depend on gravity only (moving the whole robot
 /// leaves its body-frame velocities and accelerations unchanged).
@@ -76,8 +77,10 @@ pub(crate) fn backward_pass(model: &Model, data: &mut Data, with_mass: bool) {
 }
 
 /// Entries of coordinate `j` of body `i` (subtree sums complete): column `j` on the rows of `i` and
-/// of its ancestors, and row `j` on the columns of the ancestors.
+/// of its ancestors, and row `j` on the columns of the ancestors (column-major, `(r, c)` at
+/// `c·nv + r`).
 fn body_column(model: &Model, data: &mut Data, i: usize, j: usize, with_mass: bool) {
+    let nv = model.nv;
     let body = &model.bodies[i];
     let (y, dy, f) = (&data.o_ycrb[i], &data.do_ycrb[i], data.o_f[i]);
     let s = data.o_s[j];
@@ -88,29 +91,27 @@ fn body_column(model: &Model, data: &mut Data, i: usize, j: usize, with_mass: bo
     let fa = mul_motion(y, &s);
     let fq_up = fq + s.cross_force(&f);
     let (ys, dyts) = (fa.to_vector6(), tr_mul_motion(dy, &s));
+    let dq = data.dtau_dq.as_mut_slice();
+    let dv = data.dtau_dv.as_mut_slice();
+    let mm = data.mass_matrix.as_mut_slice();
     for l in body.idx_v..body.idx_v + body.joint.nv() {
-        let sl = data.o_s[l];
-        data.dtau_dq[(l, j)] = sl.dot(&fq);
-        data.dtau_dv[(l, j)] = sl.dot(&fv);
+        let sl = &data.o_s[l];
+        dq[j * nv + l] = sl.dot(&fq);
+        dv[j * nv + l] = sl.dot(&fv);
         if with_mass {
-            data.mass_matrix[(l, j)] = sl.dot(&fa);
+            mm[j * nv + l] = sl.dot(&fa);
         }
     }
-    let mut b = i;
-    while let Some(pb) = model.bodies[b].parent {
-        b = pb;
-        let anc = &model.bodies[b];
-        for l in anc.idx_v..anc.idx_v + anc.joint.nv() {
-            let sl = data.o_s[l];
-            data.dtau_dq[(l, j)] = sl.dot(&fq_up);
-            data.dtau_dv[(l, j)] = sl.dot(&fv);
-            data.dtau_dq[(j, l)] = dot6(&ys, &data.da_dq_cols[l]) + dot6(&dyts, &data.dv_dq_cols[l]);
-            data.dtau_dv[(j, l)] = dot6(&ys, &data.da_dv_cols[l]) + dot6(&dyts, &sl);
-            if with_mass {
-                let m = sl.dot(&fa);
-                data.mass_matrix[(l, j)] = m;
-                data.mass_matrix[(j, l)] = m;
-            }
+    for &l in &data.ancestor_v[data.ancestor_v_start[i]..data.ancestor_v_start[i + 1]] {
+        let sl = &data.o_s[l];
+        dq[j * nv + l] = sl.dot(&fq_up);
+        dv[j * nv + l] = sl.dot(&fv);
+        dq[l * nv + j] = dot6(&ys, &data.da_dq_cols[l]) + dot6(&dyts, &data.dv_dq_cols[l]);
+        dv[l * nv + j] = dot6(&ys, &data.da_dv_cols[l]) + dot6(&dyts, sl);
+        if with_mass {
+            let m = sl.dot(&fa);
+            mm[j * nv + l] = m;
+            mm[l * nv + j] = m;
         }
     }
 }
