@@ -477,3 +477,28 @@ fn velocity_derivative_call_matches_forward_kinematics_vel_values() {
     assert_eq!(d1.v, d2.v);
     assert_eq!(d1.o_m_f, d2.o_m_f);
 }
+
+#[test]
+fn algorithms_leave_the_frame_placements_of_forward_kinematics() {
+    // Callers (e.g. the contact derivatives) read `data.o_m_f` after these algorithms.
+    let model = quadruped(false);
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let (q, v, a) = random_state(&model, &mut rng);
+    let mut reference = Data::new(&model);
+    forward_kinematics(&model, &mut reference, &q).unwrap();
+    let (q0, _, _) = random_state(&model, &mut rng);
+    let mut data = Data::new(&model);
+    let fresh = |data: &mut Data| forward_kinematics(&model, data, &q0).unwrap();
+    fresh(&mut data);
+    aba(&model, &mut data, &q, &v, &a).unwrap();
+    assert_eq!(data.o_m_f, reference.o_m_f, "aba");
+    fresh(&mut data);
+    minverse(&model, &mut data, &q).unwrap();
+    assert_eq!(data.o_m_f, reference.o_m_f, "minverse");
+    fresh(&mut data);
+    rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+    assert_eq!(data.o_m_f, reference.o_m_f, "rnea_derivatives");
+    fresh(&mut data);
+    aba_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+    assert_eq!(data.o_m_f, reference.o_m_f, "aba_derivatives");
+}

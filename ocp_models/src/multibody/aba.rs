@@ -14,20 +14,22 @@ use nalgebra::{Cholesky, DVector, Matrix6};
 
 use super::data::Data;
 use super::error::{check_vec, MultibodyError, Result};
+use super::kinematics::forward_pass;
 use super::model::Model;
 use super::motion::{Force, Motion};
 use super::spatial_matrix::{dot6, inertia_matrix_in};
-use super::world::{body_placements, root_motion, world_acceleration, world_subspaces};
+use super::world::{root_motion, world_acceleration, world_subspaces};
 
 /// Forward dynamics by ABA; `v̇` written into `data.ddq` and returned.
 ///
 /// `tau` is the full generalised force (length nv; with a floating base its first six entries are a
-/// base wrench in base axes). Also leaves the body placements (not the frames'), `data.o_s`, the
-/// world twists `data.ov`, the world accelerations `data.oa` (gravity offset included) and the
-/// `data.aba_*` factors. Agrees with [`super::forward_dynamics`] (CRBA + Cholesky) to round-off.
+/// base wrench in base axes). Also leaves the placements of [`super::forward_kinematics`] (bodies
+/// and frames), `data.o_s`, the world twists `data.ov`, the world accelerations `data.oa` (gravity
+/// offset included) and the `data.aba_*` factors. Agrees with [`super::forward_dynamics`] (CRBA +
+/// Cholesky) to round-off.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64]) -> Result<&'a DVector<f64>> {
     check_vec("tau", tau, model.nv)?;
-    body_placements(model, data, q)?;
+    forward_pass(model, data, q, None, None, Motion::zero())?;
     check_vec("v", v, model.nv)?;
     world_subspaces(model, data);
     velocity_pass(model, data, v);

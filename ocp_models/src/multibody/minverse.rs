@@ -15,15 +15,16 @@ use nalgebra::{DMatrix, Vector6};
 use super::aba::{articulated_pass, init_inertias, root_cholesky};
 use super::data::Data;
 use super::error::Result;
+use super::kinematics::forward_pass;
 use super::model::Model;
 use super::motion::{Force, Motion};
-use super::world::{body_placements, world_subspaces};
+use super::world::world_subspaces;
 
 /// Computes `M(q)⁻¹` into `data.minv` (full, symmetric) and returns it; also leaves the
-/// body placements (not the frames'), `data.o_s` and the ABA factors `data.aba_ia`, `aba_u`,
-/// `aba_dinv`.
+/// placements of [`super::forward_kinematics`], `data.o_s` and the ABA factors `data.aba_ia`,
+/// `aba_u`, `aba_dinv`.
 pub fn minverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
-    body_placements(model, data, q)?;
+    forward_pass(model, data, q, None, None, Motion::zero())?;
     world_subspaces(model, data);
     init_inertias(model, data);
     articulated_pass(model, data, None);

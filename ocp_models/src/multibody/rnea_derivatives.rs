@@ -22,19 +22,21 @@
 
 use super::data::Data;
 use super::error::{check_vec, Result};
+use super::kinematics::forward_pass;
 use super::model::Model;
+use super::motion::Motion;
 use super::spatial_matrix::{dot6, inertia_matrix_in, inertia_variation, mul_motion, tr_mul_motion};
-use super::world::{body_placements, world_motion_pass, world_subspaces};
+use super::world::{world_motion_pass, world_subspaces};
 
 /// Computes `∂τ/∂q` into `data.dtau_dq`, `∂τ/∂v` into `data.dtau_dv` and `∂τ/∂v̇ = M(q)` into
 /// `data.mass_matrix` (full, symmetric), at `(q, v, v̇ = a)`; also writes `τ = RNEA(q, v, a)` into
-/// `data.tau` and leaves the body placements (not the frames') and the world quantities `data.o_s`,
-/// `ov`, `oa`, `o_f`.
+/// `data.tau` and leaves the placements of [`super::forward_kinematics`] and the world quantities
+/// `data.o_s`, `ov`, `oa`, `o_f`.
 ///
 /// With a floating base, the base columns of `∂τ/∂q` depend on gravity only (moving the whole robot
 /// leaves its body-frame velocities and accelerations unchanged).
 pub fn rnea_derivatives(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) -> Result<()> {
-    body_placements(model, data, q)?;
+    forward_pass(model, data, q, None, None, Motion::zero())?;
     check_vec("v", v, model.nv)?;
     check_vec("a", a, model.nv)?;
     world_subspaces(model, data);

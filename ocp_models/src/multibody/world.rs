@@ -9,10 +9,8 @@
 
 use nalgebra::Vector3;
 
-use super::configuration::root_placement;
 use super::data::Data;
-use super::error::Result;
-use super::kinematics::{joint_motion, joint_transform};
+use super::kinematics::joint_motion;
 use super::model::{JointType, Model};
 use super::motion::Motion;
 
@@ -24,21 +22,6 @@ pub(crate) fn world_acceleration(model: &Model, gravity: bool) -> Motion {
     } else {
         Motion::zero()
     }
-}
-
-/// Body placements `data.li_m_i`, `data.o_m_i` as [`super::forward_kinematics`] computes them, but
-/// not the frames' (`oM_i = oM_λ · λM_i(q_i)`).
-pub(crate) fn body_placements(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
-    let base = root_placement(model, q)?;
-    data.o_m_i[0] = base;
-    data.li_m_i[0] = base;
-    for i in 1..model.bodies.len() {
-        let p = model.bodies[i].parent.unwrap_or(0);
-        let li = joint_transform(model, i, q);
-        data.li_m_i[i] = li;
-        data.o_m_i[i] = data.o_m_i[p].compose(&li);
-    }
-    Ok(())
 }
 
 /// Writes `data.o_s` (one world motion per velocity coordinate) from the placements `data.o_m_i`.
