@@ -17,6 +17,8 @@
 //! | tree description: bodies, joints, limits, frames | `model.rs` | [`Model`], [`Body`], [`JointType`], [`JointLimits`], [`Frame`] |
 //! | validating construction | `builder.rs` | [`ModelBuilder`], [`JointSpec`] |
 //! | rigid transforms, SO(3) exp/log | `se3.rs` | [`Se3`], [`exp3`], [`log3`], [`skew`] |
+//! | SE(3) tangent calculus: `log6`, `Jexp6`, `Jlog6`, adjoint | `se3_tangent.rs` | [`log6`], [`jexp6`], [`jlog6`], [`adjoint`] |
+//! | the state manifold `x = (q, v)` | `state.rs` | [`MultibodyState`] |
 //! | spatial motions and forces | `motion.rs` | [`Motion`], [`Force`] |
 //! | spatial inertia | `inertia.rs` | [`SpatialInertia`] |
 //! | preallocated workspace | `data.rs` | [`Data`] |
@@ -33,6 +35,8 @@
 //! | derivatives of inverse dynamics | `rnea_derivatives.rs` | [`rnea_derivatives`] |
 //! | derivatives of forward dynamics | `aba_derivatives.rs` | [`aba_derivatives`] |
 //! | frame velocity and acceleration derivatives | `kinematics_derivatives.rs` | [`kinematics_derivatives`], [`frame_velocity_derivatives`], [`frame_acceleration_derivatives`], [`frame_classical_acceleration_derivatives`], [`frame_acceleration`] |
+//! | rigid contact dynamics (KKT by Schur complement, Baumgarte gains) and impulse dynamics | `contact_dynamics.rs` | [`ContactSet`], [`RigidContact`], [`ContactData`], [`contact_dynamics`], [`impulse_dynamics`] |
+//! | derivatives of contact and impulse dynamics | `contact_derivatives.rs` | [`contact_dynamics_derivatives`], [`impulse_dynamics_derivatives`], [`ContactDerivatives`] |
 //! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
 //! | errors | `error.rs` | [`MultibodyError`] |
 //!
@@ -46,6 +50,8 @@ mod aba;
 mod aba_derivatives;
 mod builder;
 mod configuration;
+mod contact_derivatives;
+mod contact_dynamics;
 mod crba;
 mod data;
 mod dynamics;
@@ -61,13 +67,17 @@ mod motion;
 mod rnea;
 mod rnea_derivatives;
 mod se3;
+mod se3_tangent;
 mod spatial_matrix;
+mod state;
 mod world;
 
 pub use aba::aba;
 pub use aba_derivatives::aba_derivatives;
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
+pub use contact_derivatives::{contact_dynamics_derivatives, impulse_dynamics_derivatives, ContactDerivatives};
+pub use contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 pub use crba::crba;
 pub use data::Data;
 pub use dynamics::{forward_dynamics, kinetic_energy, potential_energy};
@@ -89,3 +99,5 @@ pub use motion::{Force, Motion};
 pub use rnea::{coriolis_term, generalized_gravity, nonlinear_effects, nonlinear_effects_same_q, rnea};
 pub use rnea_derivatives::rnea_derivatives;
 pub use se3::{exp3, log3, skew, Se3};
+pub use se3_tangent::{adjoint, jexp3, jexp3_inverse, jexp6, jlog6, log6};
+pub use state::MultibodyState;
