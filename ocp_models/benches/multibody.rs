@@ -3,21 +3,19 @@
 //!
 //! `cargo bench -p ocp_models --bench multibody`
 //!
-//! The trees, to rebuild them elsewhere (e.g. in Pinocchio with `Model.addJoint` /
-//! `appendBodyToJoint`, or from Solo-12's URDF for `quadruped12`, which has the same topology):
-//! - `quadruped12`: a free-flyer base (nq = 19, nv = 18) and four legs FL, FR, HL, HR (in this order,
-//!   each leg's joints consecutive), each HAA (revolute about x) → HFE (about y) → KFE (about y),
-//!   with Solo-12's joint origins: HAA at `(±0.1946, ±0.0875, 0)` in the base (x sign + for the front
-//!   legs, y sign + for the left ones), HFE at `(0, ±0.014, 0)`, KFE at `(0, ±0.03745, −0.16)`, no
-//!   joint rotations; a foot frame at `(0, ±0.008, −0.16)` on each shank. 13 bodies.
-//! - `chain30`: a fixed root and 30 revolute joints in series (nq = nv = 30), joint `k` about
-//!   `z`, `y`, `x` for `k mod 3 = 0, 1, 2`, placed `(0, 0, 0.1)` from its parent with no rotation.
+//! The trees, the same as `benches/peer/pinocchio_dynamics.cpp` builds on Pinocchio's side:
+//! - `solo12`: Solo-12 as `quadruped::robot::solo12()` describes it (copied here: `ocp_models`
+//!   cannot depend on `quadruped`), i.e. example-robot-data's `solo12.urdf` — a free-flyer base
+//!   (nq = 19, nv = 18) and the legs FL, FR, HL, HR, each HAA (revolute about x) → HFE (about y) →
+//!   KFE (about y), the feet merged into the shanks and kept as frames; 13 bodies, 17 frames.
+//! - `chain30`: a fixed root and 30 revolute joints in series (nq = nv = 30), joint `k` about `z`,
+//!   `y`, `x` for `k mod 3 = 0, 1, 2`, the first at the root origin and each next `(0, 0, 0.1)`
+//!   from its parent with no rotation; every link 1 kg, CoM `(0, 0, 0.05)`, rotational inertia
+//!   `diag(0.01, 0.01, 0.005)` about the CoM; a massless root.
 //!
-//! Every body has the inertia `link(m, c)` below (mass `m`, CoM `c`, rotational inertia
-//! `m·[[0.02, 0.001, 0], [0.001, 0.03, 0.002], [0, 0.002, 0.025]]`); joint axes are general unit
-//! vectors to the algorithms (no axis-aligned special case). State: `q = neutral ⊕ δ`, `δ`, `v`,
-//! `v̇` and `τ` uniform in `[−1, 1]` from `ChaCha8Rng::seed_from_u64(42)` (values do not change the
-//! operation counts).
+//! Joint axes are general unit vectors to the algorithms (no axis-aligned special case). State:
+//! `q = neutral ⊕ δ`; `δ`, `v`, `v̇` and `τ` uniform in `[−1, 1]` from `ChaCha8Rng::seed_from_u64(42)`
+//! (values do not change the operation counts).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, Vector3};
@@ -29,17 +27,18 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 
-fn link(mass: f64, com: [f64; 3]) -> SpatialInertia {
-    let i = Matrix3::new(0.02, 0.001, 0.0, 0.001, 0.03, 0.002, 0.0, 0.002, 0.025) * mass;
-    SpatialInertia::new(mass, Vector3::from(com), i).unwrap()
+fn inertia(mass: f64, com: [f64; 3], i: [f64; 6]) -> SpatialInertia {
+    let [ixx, ixy, ixz, iyy, iyz, izz] = i;
+    let rot = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    SpatialInertia::new(mass, Vector3::from(com), rot).unwrap()
 }
 
-fn spec<'a>(
+fn revolute<'a>(
     name: &'a str,
     parent: &'a str,
     at: Vector3<f64>,
     axis: Vector3<f64>,
-    inertia: SpatialInertia,
+    y: SpatialInertia,
 ) -> JointSpec<'a> {
     JointSpec {
         joint_name: name,
@@ -47,45 +46,58 @@ fn spec<'a>(
         parent,
         placement: Se3::from_translation(at),
         joint: JointType::Revolute { axis },
-        inertia,
+        inertia: y,
         limits: JointLimits::UNBOUNDED,
     }
 }
 
-/// Solo-12's topology and joint origins (see the file header).
-fn quadruped12() -> Model {
-    let mut b = ModelBuilder::new("quadruped12", "base", link(1.16, [0.0; 3]));
+/// Solo-12 (the figures of `quadruped/src/robot/solo12.rs`): left-leg values, mirrored in `y` for
+/// the right legs (`com_y`, `ixy`, `iyz` change sign) and in `x` for the hind shoulders' CoM.
+fn solo12() -> Model {
+    let mut b = ModelBuilder::new(
+        "solo12",
+        "base_link",
+        inertia(1.16115091, [0.0; 3], [0.00578574, 0.0, 0.0, 0.01938108, 0.0, 0.02476124]),
+    );
     for (leg, name) in ["FL", "FR", "HL", "HR"].iter().enumerate() {
         let sx = if leg < 2 { 1.0 } else { -1.0 };
         let sy = if leg % 2 == 0 { 1.0 } else { -1.0 };
         let (haa, hfe, kfe) = (format!("{name}_HAA"), format!("{name}_HFE"), format!("{name}_KFE"));
         let v = |x: f64, y: f64, z: f64| Vector3::new(x, y * sy, z);
-        b.add_joint(spec(
-            &haa,
-            "base",
-            v(0.1946 * sx, 0.0875, 0.0),
-            Vector3::x(),
-            link(0.1485, [-0.0787 * sx, 0.01 * sy, 0.0]),
-        ))
-        .unwrap();
-        b.add_joint(spec(&hfe, &haa, v(0.0, 0.014, 0.0), Vector3::y(), link(0.1485, [0.0, 0.0194 * sy, -0.0787])))
+        let shoulder = inertia(
+            0.14853845,
+            [-0.078707 * sx, 0.01 * sy, 0.0],
+            [0.00003024, 0.00004671 * sy, 0.0, 0.00041193, 0.0, 0.00041107],
+        );
+        let upper = inertia(
+            0.14853845,
+            [0.00001377 * sy, 0.01935853 * sy, -0.078707],
+            [0.00041107, 0.0, 0.0, 0.00041193, 0.00004671 * sy, 0.00003024],
+        );
+        let lower = inertia(
+            0.03070001,
+            [0.0, 0.00787644 * sy, -0.08928215],
+            [0.00012024, 0.0, 0.0, 0.00012029, 0.00000305 * sy, 0.00000216],
+        );
+        let foot = inertia(0.00693606, [0.0, 0.0, 0.00035767], [0.00000057, 0.0, 0.0, 0.00000084, 0.0, 0.00000053]);
+        b.add_joint(revolute(&haa, "base_link", Vector3::new(0.1946 * sx, 0.0875 * sy, 0.0), Vector3::x(), shoulder))
             .unwrap();
-        b.add_joint(spec(&kfe, &hfe, v(0.0, 0.03745, -0.16), Vector3::y(), link(0.0376, [0.0, 0.0079 * sy, -0.0893])))
-            .unwrap();
-        b.add_frame(&format!("{name}_FOOT"), &kfe, Se3::from_translation(v(0.0, 0.008, -0.16))).unwrap();
+        b.add_joint(revolute(&hfe, &haa, v(0.0, 0.014, 0.0), Vector3::y(), upper)).unwrap();
+        b.add_joint(revolute(&kfe, &hfe, v(0.0, 0.03745, -0.16), Vector3::y(), lower)).unwrap();
+        b.add_fixed_link(&format!("{name}_FOOT"), &kfe, Se3::from_translation(v(0.0, 0.008, -0.16)), foot).unwrap();
     }
     b.build()
 }
 
 /// 30 revolute joints in series on a fixed root (see the file header).
 fn chain30() -> Model {
-    let mut b = ModelBuilder::fixed_base("chain30", "base", link(1.0, [0.0, 0.0, 0.05]));
+    let mut b = ModelBuilder::fixed_base("chain30", "base", SpatialInertia::zero());
     let axes = [Vector3::z(), Vector3::y(), Vector3::x()];
     let names: Vec<String> = (0..30).map(|k| format!("j{k}")).collect();
     for k in 0..30 {
-        let parent = if k == 0 { "base" } else { names[k - 1].as_str() };
-        b.add_joint(spec(&names[k], parent, Vector3::new(0.0, 0.0, 0.1), axes[k % 3], link(0.5, [0.0, 0.02, 0.05])))
-            .unwrap();
+        let (parent, at) = if k == 0 { ("base", 0.0) } else { (names[k - 1].as_str(), 0.1) };
+        let link = inertia(1.0, [0.0, 0.0, 0.05], [0.01, 0.0, 0.0, 0.01, 0.0, 0.005]);
+        b.add_joint(revolute(&names[k], parent, Vector3::new(0.0, 0.0, at), axes[k % 3], link)).unwrap();
     }
     b.build()
 }
@@ -123,7 +135,7 @@ fn bench_model(c: &mut Criterion, model: &Model) {
 }
 
 fn bench(c: &mut Criterion) {
-    bench_model(c, &quadruped12());
+    bench_model(c, &solo12());
     bench_model(c, &chain30());
 }
 
