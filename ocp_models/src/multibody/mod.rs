@@ -71,8 +71,8 @@ mod se3;
 mod se3_tangent;
 mod spatial_matrix;
 mod state;
-mod world;
 pub mod urdf;
+mod world;
 
 pub use aba::aba;
 pub use aba_derivatives::aba_derivatives;
