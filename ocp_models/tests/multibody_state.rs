@@ -259,3 +259,17 @@ fn matches_pinocchio_values() {
         assert_relative_eq!(i1[(1, c)], i1_row1[c], epsilon = tol);
     }
 }
+
+#[test]
+fn configuration_space_passes_the_checker() {
+    use ocp_models::multibody::ConfigurationSpace;
+    let space = ConfigurationSpace::new(Arc::new(model(false)));
+    assert_eq!((space.nx(), space.ndx()), (9, 8));
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for _ in 0..20 {
+        let (x0, x1) = (space.random(&mut rng), space.random(&mut rng));
+        let dx: Vec<f64> = (0..space.ndx()).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let report = check_state(&space, x0.as_slice(), x1.as_slice(), &dx, &CheckOptions::default()).unwrap();
+        assert!(report.passed(), "{report:?}");
+    }
+}

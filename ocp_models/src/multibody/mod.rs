@@ -18,6 +18,7 @@
 //! | validating construction | `builder.rs` | [`ModelBuilder`], [`JointSpec`] |
 //! | rigid transforms, SO(3) exp/log | `se3.rs` | [`Se3`], [`exp3`], [`log3`], [`skew`] |
 //! | SE(3) tangent calculus: `log6`, `Jexp6`, `Jlog6`, adjoint | `se3_tangent.rs` | [`log6`], [`jexp6`], [`jlog6`], [`adjoint`] |
+//! | the configuration manifold of `q` (SE(3) × ℝⁿ or ℝⁿ) | `configuration_space.rs` | [`ConfigurationSpace`] |
 //! | the state manifold `x = (q, v)` | `state.rs` | [`MultibodyState`] |
 //! | spatial motions and forces | `motion.rs` | [`Motion`], [`Force`] |
 //! | spatial inertia | `inertia.rs` | [`SpatialInertia`] |
@@ -51,6 +52,7 @@ mod aba;
 mod aba_derivatives;
 mod builder;
 mod configuration;
+mod configuration_space;
 mod contact_derivatives;
 mod contact_dynamics;
 mod crba;
@@ -78,6 +80,7 @@ pub use aba::aba;
 pub use aba_derivatives::aba_derivatives;
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
+pub use configuration_space::ConfigurationSpace;
 pub use contact_derivatives::{contact_dynamics_derivatives, impulse_dynamics_derivatives, ContactDerivatives};
 pub use contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 pub use crba::crba;
