@@ -275,6 +275,38 @@ fn bad_contact_sets_are_refused() {
     assert!(contact_dynamics(&model, &mut data, &other, &mut cd, &q, &v, &v).is_err());
 }
 
+/// `(f(k, +h) − f(k, −h)) / 2h` as column `k` of a `rows × cols` matrix.
+fn central_differences(cols: usize, rows: usize, h: f64, mut f: impl FnMut(usize, f64) -> Vec<f64>) -> DMatrix<f64> {
+    let mut fd = DMatrix::zeros(rows, cols);
+    for k in 0..cols {
+        let (plus, minus) = (f(k, h), f(k, -h));
+        for r in 0..rows {
+            fd[(r, k)] = (plus[r] - minus[r]) / (2.0 * h);
+        }
+    }
+    fd
+}
+
+/// `q ⊕ step·e_k`.
+fn along_tangent(model: &Model, q: &[f64], k: usize, step: f64) -> Vec<f64> {
+    let mut dq = vec![0.0; model.nv];
+    dq[k] = step;
+    let mut out = q.to_vec();
+    integrate(model, q, &dq, 1.0, &mut out).unwrap();
+    out
+}
+
+/// The stacked `[∂v̇; ∂λ]` against central differences, to 1e-5 relative to the block's size.
+fn assert_matches_fd(da: &DMatrix<f64>, df: &DMatrix<f64>, fd: &DMatrix<f64>, what: &str) {
+    let (nv, nc) = (da.nrows(), df.nrows());
+    let mut analytic = DMatrix::zeros(nv + nc, da.ncols());
+    analytic.rows_mut(0, nv).copy_from(da);
+    analytic.rows_mut(nv, nc).copy_from(df);
+    let err = (&analytic - fd).amax();
+    let scale = 1.0 + fd.amax();
+    assert!(err <= 1e-5 * scale, "{what}: error {err:e}, scale {scale:e}");
+}
+
 /// Central differences of `(v̇, λ)` along `q ⊕ δ`, `v + δ`, `τ + δ`, step `h`; the analytic
 /// derivatives must agree to `tol·(1 + ‖·‖∞)` with `tol ~ h²·(third derivative)`, here 1e-5
 /// for `h = 1e-5` on accelerations of order 10–1000.
@@ -312,35 +344,17 @@ fn contact_derivatives_match_finite_differences() {
             for (which, analytic_a, analytic_f) in
                 [(0, &dd.da_dq, &dd.df_dq), (1, &dd.da_dv, &dd.df_dv), (2, &dd.da_dtau, &dd.df_dtau)]
             {
-                let mut fd = DMatrix::zeros(nv + nc, nv);
-                for k in 0..nv {
-                    let mut plus_minus = [vec![], vec![]];
-                    for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
-                        let (mut qq, mut vv, mut tt) = (q.clone(), v.clone(), tau.clone());
-                        match which {
-                            0 => {
-                                let mut dq = vec![0.0; nv];
-                                dq[k] = sign * h;
-                                integrate(&model, &q, &dq, 1.0, &mut qq).unwrap();
-                            }
-                            1 => vv[k] += sign * h,
-                            _ => tt[k] += sign * h,
-                        }
-                        plus_minus[s] = eval(&qq, &vv, &tt);
+                let fd = central_differences(nv, nv + nc, h, |k, step| {
+                    let (mut qq, mut vv, mut tt) = (q.clone(), v.clone(), tau.clone());
+                    match which {
+                        0 => qq = along_tangent(&model, &q, k, step),
+                        1 => vv[k] += step,
+                        _ => tt[k] += step,
                     }
-                    for r in 0..nv + nc {
-                        fd[(r, k)] = (plus_minus[0][r] - plus_minus[1][r]) / (2.0 * h);
-                    }
-                }
-                let mut analytic = DMatrix::zeros(nv + nc, nv);
-                analytic.rows_mut(0, nv).copy_from(analytic_a);
-                analytic.rows_mut(nv, nc).copy_from(analytic_f);
-                let err = (&analytic - &fd).amax();
-                let scale = 1.0 + fd.amax();
-                assert!(
-                    err <= 1e-5 * scale,
-                    "set {kinds:?} gains {gains:?}, wrt {which}: error {err:e}, scale {scale:e}"
-                );
+                    eval(&qq, &vv, &tt)
+                });
+                let what = format!("set {kinds:?} gains {gains:?}, wrt {which}");
+                assert_matches_fd(analytic_a, analytic_f, &fd, &what);
             }
         }
     }
@@ -379,33 +393,16 @@ fn impulse_derivatives_match_finite_differences() {
                     out
                 };
                 for (which, analytic_a, analytic_f) in [(0, &dd.da_dq, &dd.df_dq), (1, &dd.da_dv, &dd.df_dv)] {
-                    let mut fd = DMatrix::zeros(nv + nc, nv);
-                    for k in 0..nv {
-                        let mut pm = [vec![], vec![]];
-                        for (s, sign) in [1.0, -1.0].into_iter().enumerate() {
-                            let (mut qq, mut vv) = (q.clone(), v.clone());
-                            if which == 0 {
-                                let mut dq = vec![0.0; nv];
-                                dq[k] = sign * h;
-                                integrate(&model, &q, &dq, 1.0, &mut qq).unwrap();
-                            } else {
-                                vv[k] += sign * h;
-                            }
-                            pm[s] = eval(&qq, &vv);
+                    let fd = central_differences(nv, nv + nc, h, |k, step| {
+                        let (mut qq, mut vv) = (q.clone(), v.clone());
+                        if which == 0 {
+                            qq = along_tangent(&model, &q, k, step);
+                        } else {
+                            vv[k] += step;
                         }
-                        for r in 0..nv + nc {
-                            fd[(r, k)] = (pm[0][r] - pm[1][r]) / (2.0 * h);
-                        }
-                    }
-                    let mut analytic = DMatrix::zeros(nv + nc, nv);
-                    analytic.rows_mut(0, nv).copy_from(analytic_a);
-                    analytic.rows_mut(nv, nc).copy_from(analytic_f);
-                    let err = (&analytic - &fd).amax();
-                    let scale = 1.0 + fd.amax();
-                    assert!(
-                        err <= 1e-5 * scale,
-                        "impulse {kinds:?} e {e}, wrt {which}: error {err:e}, scale {scale:e}"
-                    );
+                        eval(&qq, &vv)
+                    });
+                    assert_matches_fd(analytic_a, analytic_f, &fd, &format!("impulse {kinds:?} e {e}, wrt {which}"));
                 }
             }
         }

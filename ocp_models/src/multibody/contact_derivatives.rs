@@ -141,6 +141,23 @@ fn subtract_force_derivative(model: &Model, data: &Data, c: &RigidContact, f: &F
     }
 }
 
+/// `rx_q −= Σ_c ∂(J_cᵀλ_c)/∂q` over the contacts, with the forces of `cd`.
+fn subtract_force_derivatives(
+    model: &Model,
+    data: &Data,
+    contacts: &ContactSet,
+    cd: &ContactData,
+    dd: &mut ContactDerivatives,
+) -> Result<()> {
+    for (k, c) in contacts.contacts().iter().enumerate() {
+        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
+        let off = contacts.offset(k);
+        let f = local_force(c, &cd.force.as_slice()[off..off + c.kind.rows()], &data.o_m_f[c.frame].rotation);
+        subtract_force_derivative(model, data, c, &f, dd);
+    }
+    Ok(())
+}
+
 /// Rows of `∂ₓ(J v̇ + a₀)` for one contact into `c_q`, `c_v` (module docs); needs
 /// [`kinematics_derivatives`] at the solution and the local Jacobian in `dd.jac`.
 fn constraint_rows(
@@ -283,12 +300,7 @@ pub fn contact_dynamics_derivatives(
     rnea_derivatives(model, data, q, v, a)?;
     dd.rx_q.copy_from(&data.dtau_dq);
     dd.rx_v.copy_from(&data.dtau_dv);
-    for (k, c) in contacts.contacts().iter().enumerate() {
-        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
-        let off = contacts.offset(k);
-        let f = local_force(c, &cd.force.as_slice()[off..off + c.kind.rows()], &data.o_m_f[c.frame].rotation);
-        subtract_force_derivative(model, data, c, &f, dd);
-    }
+    subtract_force_derivatives(model, data, contacts, cd, dd)?;
     kinematics_derivatives(model, data, q, v, a)?;
     for (k, c) in contacts.contacts().iter().enumerate() {
         frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
@@ -329,12 +341,7 @@ pub fn impulse_dynamics_derivatives(
     world_motion_pass(model, data, dd.zero_v.as_slice(), Some(dd.z.as_slice()), false);
     backward_pass(model, data, true);
     dd.rx_q.copy_from(&data.dtau_dq);
-    for (k, c) in contacts.contacts().iter().enumerate() {
-        frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
-        let off = contacts.offset(k);
-        let f = local_force(c, &cd.force.as_slice()[off..off + c.kind.rows()], &data.o_m_f[c.frame].rotation);
-        subtract_force_derivative(model, data, c, &f, dd);
-    }
+    subtract_force_derivatives(model, data, contacts, cd, dd)?;
     // ∂v̇ rows for v⁻: r₁ = M, r₂ = −eJ, stored negated.
     dd.rx_v.copy_from(&data.mass_matrix);
     dd.rx_v.neg_mut();

@@ -10,8 +10,8 @@ use nalgebra::{DMatrix, Vector3};
 
 use super::data::Data;
 use super::error::{MultibodyError, Result};
-use super::kinematics::{joint_motion, ReferenceFrame};
-use super::model::{JointType, Model};
+use super::kinematics::{for_each_world_unit_motion, ReferenceFrame};
+use super::model::Model;
 use super::motion::Motion;
 
 /// Writes the Jacobian of frame `frame` into `out` (6 × nv, rows `[linear; angular]`), using the
@@ -44,26 +44,8 @@ pub fn frame_jacobian_into(
     };
     let mut b = model.frames[frame].body;
     loop {
-        let body = &model.bodies[b];
-        let om = &data.o_m_i[b];
-        match body.joint {
-            JointType::FreeFlyer => {
-                for k in 0..6 {
-                    let mut e = Motion::zero();
-                    if k < 3 {
-                        e.linear[k] = 1.0;
-                    } else {
-                        e.angular[k - 3] = 1.0;
-                    }
-                    write(body.idx_v + k, om.act_motion(&e));
-                }
-            }
-            JointType::Revolute { .. } | JointType::Prismatic { .. } => {
-                write(body.idx_v, om.act_motion(&joint_motion(model, b)))
-            }
-            JointType::Fixed => {}
-        }
-        match body.parent {
+        for_each_world_unit_motion(model, data, b, &mut write);
+        match model.bodies[b].parent {
             Some(pb) => b = pb,
             None => break,
         }

@@ -70,6 +70,32 @@ pub(crate) fn joint_motion(model: &Model, i: usize) -> Motion {
     }
 }
 
+/// Calls `f(k, s)` for each velocity coordinate `k` of body `i` with its unit motion `s` mapped to
+/// the world (`oX_i e_k` for a free-flyer's six, `oX_i S_i` for a one-DoF joint; nothing for a
+/// fixed root), from the placements in `data.o_m_i`.
+#[inline]
+pub(crate) fn for_each_world_unit_motion(model: &Model, data: &Data, i: usize, mut f: impl FnMut(usize, Motion)) {
+    let body = &model.bodies[i];
+    let om = &data.o_m_i[i];
+    match body.joint {
+        JointType::FreeFlyer => {
+            for k in 0..6 {
+                let mut e = Motion::zero();
+                if k < 3 {
+                    e.linear[k] = 1.0;
+                } else {
+                    e.angular[k - 3] = 1.0;
+                }
+                f(body.idx_v + k, om.act_motion(&e));
+            }
+        }
+        JointType::Revolute { .. } | JointType::Prismatic { .. } => {
+            f(body.idx_v, om.act_motion(&joint_motion(model, i)))
+        }
+        JointType::Fixed => {}
+    }
+}
+
 /// Shared forward pass. `root_acc` is the base spatial acceleration offset (e.g. `−g` for RNEA).
 pub(crate) fn forward_pass(
     model: &Model,

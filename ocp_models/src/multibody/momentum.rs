@@ -11,8 +11,8 @@ use nalgebra::{DMatrix, Vector3};
 use super::crba::crba;
 use super::data::Data;
 use super::error::{MultibodyError, Result};
-use super::kinematics::{forward_kinematics, forward_kinematics_vel, joint_motion};
-use super::model::{JointType, Model};
+use super::kinematics::{for_each_world_unit_motion, forward_kinematics, forward_kinematics_vel};
+use super::model::Model;
 use super::motion::{Force, Motion};
 
 fn subtree_coms(model: &Model, data: &mut Data) {
@@ -48,25 +48,8 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
 }
 
 fn for_each_unit_motion(model: &Model, data: &Data, mut f: impl FnMut(usize, Motion, usize)) {
-    for (i, body) in model.bodies.iter().enumerate() {
-        let om = &data.o_m_i[i];
-        match body.joint {
-            JointType::FreeFlyer => {
-                for k in 0..6 {
-                    let mut e = Motion::zero();
-                    if k < 3 {
-                        e.linear[k] = 1.0;
-                    } else {
-                        e.angular[k - 3] = 1.0;
-                    }
-                    f(body.idx_v + k, om.act_motion(&e), i);
-                }
-            }
-            JointType::Revolute { .. } | JointType::Prismatic { .. } => {
-                f(body.idx_v, om.act_motion(&joint_motion(model, i)), i)
-            }
-            JointType::Fixed => {}
-        }
+    for i in 0..model.bodies.len() {
+        for_each_world_unit_motion(model, data, i, |col, s| f(col, s, i));
     }
 }
 
