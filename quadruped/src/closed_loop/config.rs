@@ -2,8 +2,9 @@
 
 use super::error::LoopError;
 use crate::mpc::{MpcSettings, OcpKind};
-use crate::planning::{BaseVelocity, Gait, RampParams, VelocityCommand};
+use crate::planning::{BaseVelocity, FootstepParams, Gait, RampParams, VelocityCommand};
 use crate::sim::BaseWrench;
+use crate::wbc::{SwingParams, WbcSettings};
 
 /// One run's settings.
 #[derive(Debug, Clone)]
@@ -25,6 +26,12 @@ pub struct LoopConfig {
     /// rate moves toward the latest optimum, `rate ← rate + g·(dt/Δt* − rate)`. `1` executes each
     /// cycle's optimum at once; see [`TIMING_GAIN`].
     pub timing_gain: f64,
+    /// The footstep heuristic's parameters.
+    pub footsteps: FootstepParams,
+    /// The swing trajectories' parameters (apex height, lock).
+    pub swing: SwingParams,
+    /// The whole-body controller's gains and weights.
+    pub wbc: WbcSettings,
 }
 
 /// Default [`LoopConfig::timing_gain`]: a time constant of about three MPC cycles (60 ms). The Δt
@@ -47,6 +54,9 @@ impl LoopConfig {
             duration,
             push: None,
             timing_gain: TIMING_GAIN,
+            footsteps: FootstepParams::default(),
+            swing: SwingParams::default(),
+            wbc: WbcSettings::default(),
         }
     }
 

@@ -8,10 +8,10 @@ use super::metrics::Timings;
 use super::state::centroidal_state;
 use crate::mpc::{footholds_from_plan, Mpc, MpcInput};
 use crate::planning::{
-    Foot, FootstepInput, FootstepParams, FootstepPlanner, Gait, ReferenceParams, ReferenceTrajectory, VelocityCommand,
+    Foot, FootstepInput, FootstepPlanner, Gait, ReferenceParams, ReferenceTrajectory, VelocityCommand,
 };
 use crate::robot::{Data, Model};
-use crate::wbc::{BaseReference, SwingFeet, SwingParams, WbcInput, WbcSettings, WholeBodyController};
+use crate::wbc::{BaseReference, SwingFeet, WbcInput, WholeBodyController};
 use nalgebra::{Rotation3, Vector3};
 use std::time::Instant;
 
@@ -90,7 +90,7 @@ impl LocomotionController {
     /// A controller for the run `config` ticking every `period` seconds (the MPC's `dt` a whole
     /// number of ticks).
     pub fn new(config: &LoopConfig, period: f64) -> Result<Self, LoopError> {
-        let wbc = WholeBodyController::solo12(WbcSettings::default()).map_err(LoopError::from_display)?;
+        let wbc = WholeBodyController::solo12(config.wbc.clone()).map_err(LoopError::from_display)?;
         let model = wbc.model().clone();
         let data = Data::new(&model);
         let settings = config.mpc.clone();
@@ -101,10 +101,10 @@ impl LocomotionController {
         }
         let mpc = Mpc::new(settings).map_err(LoopError::from_display)?;
         let command = VelocityCommand::new(config.command, config.ramp).map_err(LoopError::from_display)?;
-        let planner = FootstepPlanner::new(FootstepParams::default()).map_err(LoopError::from_display)?;
+        let planner = FootstepPlanner::new(config.footsteps).map_err(LoopError::from_display)?;
         let references = ReferenceTrajectory::new(n, ReferenceParams { dt, ..ReferenceParams::default() })
             .map_err(LoopError::from_display)?;
-        let swings = SwingFeet::new(SwingParams::default(), 0.16).map_err(LoopError::from_display)?;
+        let swings = SwingFeet::new(config.swing, 0.16).map_err(LoopError::from_display)?;
         let gain = config.timing_gain;
         if !(gain > 0.0 && gain <= 1.0) {
             return Err(LoopError(format!("the timing gain must be in (0, 1], got {gain}")));
@@ -133,6 +133,11 @@ impl LocomotionController {
     /// The velocity command the controller follows.
     pub fn command(&self) -> &VelocityCommand {
         &self.command
+    }
+
+    /// The whole-body controller (its last output: [`WholeBodyController::output`]).
+    pub fn whole_body(&self) -> &WholeBodyController {
+        &self.wbc
     }
 
     /// Time spent in the MPC and the WBC so far.
