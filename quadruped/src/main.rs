@@ -82,11 +82,9 @@ enum GaitArg {
     Trot,
     /// One foot at a time, period 0.64 s.
     Walk,
-    /// Lateral pairs, period 0.32 s: no controller stabilises it yet, the robot falls within half a
-    /// second.
+    /// Lateral pairs, period 0.24 s, feet 5 cm from the midline.
     Pace,
-    /// Front and hind pairs, period 0.32 s: no controller stabilises it yet, the robot falls within
-    /// half a second.
+    /// Front and hind pairs, period 0.24 s, feet 7 cm before and behind the centre.
     Bound,
 }
 
@@ -121,7 +119,7 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = Real(YAW_RATE),
               help = YAW_RATE.help("Yaw-rate command"))]
         wz: f64,
-        /// Gait (pace and bound: no controller stabilises them yet).
+        /// Gait.
         #[arg(long, value_enum, default_value = "trot")]
         gait: GaitArg,
         #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = Real(WALK_DURATION),
@@ -251,7 +249,8 @@ fn run_walk(
     json: bool,
     progress: bool,
 ) -> Res {
-    use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
+    use quadruped::cli::walk::{walk, WalkOptions};
+    use quadruped::closed_loop::GaitPreset;
     let ocp = match ocp {
         OneOcp::Linear => OcpKind::Linear,
         OneOcp::Nonlinear => OcpKind::NonLinear,
@@ -259,14 +258,11 @@ fn run_walk(
         OneOcp::DtOptim => OcpKind::DtOptim,
     };
     let gait = match gait {
-        GaitArg::Trot => GaitChoice::Trot,
-        GaitArg::Walk => GaitChoice::Walk,
-        GaitArg::Pace => GaitChoice::Pace,
-        GaitArg::Bound => GaitChoice::Bound,
+        GaitArg::Trot => GaitPreset::Trot,
+        GaitArg::Walk => GaitPreset::Walk,
+        GaitArg::Pace => GaitPreset::Pace,
+        GaitArg::Bound => GaitPreset::Bound,
     };
-    if !gait.stabilised() {
-        eprintln!("warning: no controller stabilises the {} gait yet; expect a fall within half a second", gait.name());
-    }
     let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
     let s = walk(&opts, progress)?;
     if json {

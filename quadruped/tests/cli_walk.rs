@@ -1,7 +1,8 @@
 //! `walk` writes its log and summary atomically and reports the fields the README promises.
 
 use quadruped::cli::output::write_atomic;
-use quadruped::cli::walk::{walk, GaitChoice, WalkOptions};
+use quadruped::cli::walk::{walk, WalkOptions};
+use quadruped::closed_loop::GaitPreset;
 use quadruped::mpc::OcpKind;
 
 #[test]
@@ -9,7 +10,7 @@ fn walk_writes_a_csv_log_and_a_summary() {
     let out = std::env::temp_dir().join(format!("ocp-walk-test-{}", std::process::id()));
     let opts = WalkOptions {
         ocp: OcpKind::Footstep,
-        gait: GaitChoice::Trot,
+        gait: GaitPreset::Trot,
         command: [0.3, 0.0, 0.0],
         duration: 1.5,
         out: out.clone(),
@@ -50,7 +51,7 @@ fn walk_rejects_bad_options_before_writing_anything() {
     let out = std::env::temp_dir().join(format!("ocp-walk-bad-{}", std::process::id()));
     let mut opts = WalkOptions {
         ocp: OcpKind::Linear,
-        gait: GaitChoice::Trot,
+        gait: GaitPreset::Trot,
         command: [0.3, 0.0, 0.0],
         duration: -1.0,
         out: out.clone(),

@@ -4,62 +4,21 @@
 use super::args::{LINEAR_VELOCITY, WALK_DURATION, YAW_RATE};
 use super::output::Outputs;
 use super::plots::{write_plots, WalkTrace};
-use crate::closed_loop::{base_motion, run_observed, LoopConfig, LoopMetrics, LoopSample};
+use crate::closed_loop::{base_motion, run_observed, GaitPreset, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
-use crate::planning::{BaseVelocity, Gait};
+use crate::planning::BaseVelocity;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// The gaits of the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GaitChoice {
-    /// Trot, period 0.32 s.
-    Trot,
-    /// Walk (one foot at a time), period 0.64 s.
-    Walk,
-    /// Pace, period 0.32 s.
-    Pace,
-    /// Bound, period 0.32 s.
-    Bound,
-}
-
-impl GaitChoice {
-    /// The CLI name.
-    pub fn name(self) -> &'static str {
-        match self {
-            GaitChoice::Trot => "trot",
-            GaitChoice::Walk => "walk",
-            GaitChoice::Pace => "pace",
-            GaitChoice::Bound => "bound",
-        }
-    }
-    /// Whether some controller walks this gait for the 10 s of the main job: not yet the pace and
-    /// the bound, whose support line is far from the centre of mass (every OCP falls within
-    /// 0.5 s, docs/closed-loop.md).
-    pub fn stabilised(self) -> bool {
-        matches!(self, GaitChoice::Trot | GaitChoice::Walk)
-    }
-    /// The gait.
-    pub fn gait(self) -> Result<Gait, String> {
-        let g = match self {
-            GaitChoice::Trot => Gait::trot(0.32, 0.02),
-            GaitChoice::Walk => Gait::walk(0.64, 0.02),
-            GaitChoice::Pace => Gait::pace(0.32, 0.02),
-            GaitChoice::Bound => Gait::bound(0.32, 0.02),
-        };
-        g.map_err(|e| e.to_string())
-    }
-}
 
 /// What `walk` runs.
 #[derive(Debug, Clone)]
 pub struct WalkOptions {
     /// The OCP.
     pub ocp: OcpKind,
-    /// The gait.
-    pub gait: GaitChoice,
+    /// The gait, with the settings it walks with.
+    pub gait: GaitPreset,
     /// Command after the ramp `(vx, vy, ωz)`.
     pub command: [f64; 3],
     /// Simulated seconds.
@@ -174,12 +133,8 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
         b.check(option, v, &v.to_string())?;
     }
     let mut out = Outputs::prepare(&opts.out, &WALK_FILES)?;
-    let config = LoopConfig::new(
-        opts.ocp,
-        opts.gait.gait()?,
-        BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]),
-        opts.duration,
-    );
+    let command = BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]);
+    let config = opts.gait.config(opts.ocp, command, opts.duration)?;
     let bar = progress_bar(progress, opts.duration);
     let mut csv = csv_header();
     let mut trace = WalkTrace::default();

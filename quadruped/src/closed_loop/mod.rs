@@ -5,6 +5,7 @@
 //! | piece | file |
 //! |---|---|
 //! | a run's settings ([`LoopConfig`]) | `config.rs` |
+//! | the gaits and the settings each walks with ([`GaitPreset`]) | `gaits.rs` |
 //! | the controller, one [`LocomotionController::tick`] per control period | `controller.rs` |
 //! | the executed gait timing ([`GaitClock`]) | `gait_clock.rs` |
 //! | the centroidal state and base motion of a measurement | `state.rs` |
@@ -18,6 +19,7 @@ mod config;
 mod controller;
 mod error;
 mod gait_clock;
+mod gaits;
 mod metrics;
 mod run;
 mod state;
@@ -26,6 +28,10 @@ pub use config::{LoopConfig, SETTLING_TIME, TIMING_GAIN};
 pub use controller::{LocomotionController, Measurement, TickOutput};
 pub use error::{ControlError, LoopError};
 pub use gait_clock::GaitClock;
+pub use gaits::{
+    GaitPreset, BOUND_FOOT_X, BOUND_POSTURE_WEIGHT, BOUND_SWING_APEX, PACE_FOOT_Y, TWO_BEAT_HEIGHT_WEIGHT,
+    TWO_BEAT_PERIOD,
+};
 pub use metrics::{LoopMetrics, MetricsAccumulator, Timings};
 pub use run::{run, run_in, run_observed, LoopSample};
 pub use state::{base_motion, centroidal_state};
