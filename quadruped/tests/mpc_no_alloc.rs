@@ -38,3 +38,28 @@ fn an_mpc_cycle_allocates_nothing_after_warm_up() {
         }
     }
 }
+
+#[test]
+fn an_mpc_cycle_of_the_pace_and_the_bound_allocates_nothing_after_warm_up() {
+    use quadruped::closed_loop::GaitPreset;
+    for preset in [GaitPreset::Pace, GaitPreset::Bound] {
+        for kind in OcpKind::ALL {
+            let mut mpc = Mpc::new(MpcSettings::new(kind)).unwrap();
+            let mut gait = preset.gait().unwrap();
+            let iterations = mpc.settings().iterations;
+            for cycle in 0..36 {
+                let sc = Scenario::new(gait.clone(), 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0)).unwrap();
+                let input = sc.input();
+                let n = allocations_in(|| {
+                    mpc.prepare(&input).unwrap();
+                    let (solver, xs, us) = mpc.prepared().unwrap();
+                    solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations)).unwrap();
+                });
+                if cycle >= 24 {
+                    assert_eq!(n, 0, "{preset:?} {kind:?} cycle {cycle}: {n} allocations");
+                }
+                gait.roll();
+            }
+        }
+    }
+}
