@@ -2,7 +2,6 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
-use super::inertia::SpatialInertia;
 use super::model::Model;
 use super::motion::{Force, Motion};
 use super::se3::Se3;
@@ -24,8 +23,6 @@ pub struct Data {
     pub a: Vec<Motion>,
     /// Body forces `f_i` (RNEA backward pass), body frames.
     pub f: Vec<Force>,
-    /// Composite inertias `I^c_i` of the subtrees, body frames (CRBA).
-    pub ic: Vec<SpatialInertia>,
     /// Subtree masses.
     pub subtree_mass: Vec<f64>,
     /// Subtree centres of mass, world frame.
@@ -59,7 +56,8 @@ pub struct Data {
     pub da_dq_cols: Vec<Motion>,
     /// Per velocity coordinate: `ov_λ × oS_k + ov_i × oS_k` (Pinocchio's `dAdv`).
     pub da_dv_cols: Vec<Motion>,
-    /// World composite inertias of the subtrees (6×6), derivatives and M⁻¹.
+    /// World composite inertias `oY^c_i = Σ_{j ⪰ i} oX*_j I_j ʲX_o` of the subtrees (6×6), from CRBA
+    /// and the RNEA derivatives.
     pub o_ycrb: Vec<Matrix6<f64>>,
     /// Their variations `Σ_subtree crf(ov)·Y − Y·crm(ov) + force_cross(Y·ov)`.
     pub do_ycrb: Vec<Matrix6<f64>>,
@@ -113,7 +111,6 @@ impl Data {
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],
-            ic: vec![SpatialInertia::zero(); nb],
             subtree_mass: vec![0.0; nb],
             subtree_com: vec![Vector3::zeros(); nb],
             mass_matrix: DMatrix::zeros(nv, nv),

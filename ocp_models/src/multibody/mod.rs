@@ -30,7 +30,7 @@
 //! | forward dynamics, energies | `dynamics.rs` | [`forward_dynamics`], [`kinetic_energy`], [`potential_energy`] |
 //! | forward dynamics by ABA (O(n)) | `aba.rs` | [`aba`] |
 //! | `M(q)⁻¹` by the ABA recursions | `minverse.rs` | [`minverse`] |
-//! | world-frame recursions of ABA and the derivatives | `world.rs` | (internal) |
+//! | world-frame recursions of CRBA, ABA and the derivatives | `world.rs` | (internal) |
 //! | 6×6 spatial operators | `spatial_matrix.rs` | (internal) |
 //! | derivatives of inverse dynamics | `rnea_derivatives.rs` | [`rnea_derivatives`] |
 //! | derivatives of forward dynamics | `aba_derivatives.rs` | [`aba_derivatives`] |

@@ -14,6 +14,7 @@ use super::error::{MultibodyError, Result};
 use super::kinematics::{forward_kinematics, forward_kinematics_vel, joint_motion};
 use super::model::{JointType, Model};
 use super::motion::{Force, Motion};
+use super::spatial_matrix::mul_motion;
 
 fn subtree_coms(model: &Model, data: &mut Data) {
     let nb = model.bodies.len();
@@ -104,7 +105,9 @@ pub fn centroidal_momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64])
 }
 
 /// Centroidal momentum matrix `A_G(q)` (6 × nv) into `out`, with `h_G = A_G v` (see module docs).
-/// Runs [`crba`] for the composite inertias.
+/// Runs [`crba`] for the world composite inertias `oY^c_i` (`data.o_ycrb`) and subspace columns
+/// `oS_k` (`data.o_s`): the column of coordinate `k` of body `i` is `F = oY^c_i oS_k` (about the
+/// world origin) with its moment moved to `G`, `(f, n − G × f)`.
 pub fn centroidal_momentum_matrix_into(
     model: &Model,
     data: &mut Data,
@@ -121,14 +124,15 @@ pub fn centroidal_momentum_matrix_into(
     crba(model, data, q)?;
     subtree_coms(model, data);
     let g = data.com;
-    for_each_unit_motion(model, data, |col, s, i| {
-        let icw = data.ic[i].transformed(&data.o_m_i[i]);
-        let f = icw.mul_motion(&s);
-        let ang = f.angular - g.cross(&f.linear);
-        for r in 0..3 {
-            out[(r, col)] = f.linear[r];
-            out[(r + 3, col)] = ang[r];
+    for (i, body) in model.bodies.iter().enumerate() {
+        for k in body.idx_v..body.idx_v + body.joint.nv() {
+            let f = mul_motion(&data.o_ycrb[i], &data.o_s[k]);
+            let ang = f.angular - g.cross(&f.linear);
+            for r in 0..3 {
+                out[(r, k)] = f.linear[r];
+                out[(r + 3, k)] = ang[r];
+            }
         }
-    });
+    }
     Ok(())
 }

@@ -1,5 +1,5 @@
 //! 6×6 matrix forms of the spatial operators (linear part first), for the algorithms that carry
-//! articulated or composite inertias as matrices: ABA, M⁻¹ and the analytic derivatives.
+//! articulated or composite inertias as matrices: CRBA, ABA, M⁻¹ and the analytic derivatives.
 //!
 //! With `m = (v, ω)` a motion and `h = (f, n)` a force:
 //! - `crf(m)`, the matrix of `h ↦ m ×* h`, is `[[ [ω]×, 0 ], [ [v]×, [ω]× ]]` (`= −crm(m)ᵀ`);

@@ -1,5 +1,5 @@
-//! World-frame recursions shared by ABA, M⁻¹ and the analytic derivatives (Pinocchio's `ov`, `oa`,
-//! `J` and the `dVdq`, `dAdq`, `dAdv` columns of Carpentier & Mansard, RSS 2018).
+//! World-frame recursions shared by CRBA, ABA, M⁻¹ and the analytic derivatives (Pinocchio's `ov`,
+//! `oa`, `J` and the `dVdq`, `dAdq`, `dAdv` columns of Carpentier & Mansard, RSS 2018).
 //!
 //! In world coordinates a body's spatial quantities add up along the path from the root, with no
 //! transform between bodies: for body `i` with parent `λ` and velocity coordinate `k`,
