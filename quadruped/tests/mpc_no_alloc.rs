@@ -9,6 +9,18 @@ use quadruped::planning::{BaseVelocity, Gait};
 #[global_allocator]
 static GLOBAL: ocp_core::alloc_count::CountingAllocator = ocp_core::alloc_count::CountingAllocator;
 
+/// Allocations of one MPC cycle (prepare and solve) at 0.3 m/s; the input is built outside the
+/// measurement (the caller's planning).
+fn cycle_allocations(mpc: &mut Mpc, gait: &Gait, iterations: usize) -> usize {
+    let sc = Scenario::new(gait.clone(), 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0)).unwrap();
+    let input = sc.input();
+    allocations_in(|| {
+        mpc.prepare(&input).unwrap();
+        let (solver, xs, us) = mpc.prepared().unwrap();
+        solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations)).unwrap();
+    })
+}
+
 #[test]
 fn an_mpc_cycle_allocates_nothing_after_warm_up() {
     for kind in OcpKind::ALL {
@@ -20,14 +32,7 @@ fn an_mpc_cycle_allocates_nothing_after_warm_up() {
         };
         let iterations = mpc.settings().iterations;
         for cycle in 0..48 {
-            // inputs are built outside the measurement (the caller's planning)
-            let sc = Scenario::new(gait.clone(), 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0)).unwrap();
-            let input = sc.input();
-            let n = allocations_in(|| {
-                mpc.prepare(&input).unwrap();
-                let (solver, xs, us) = mpc.prepared().unwrap();
-                solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations)).unwrap();
-            });
+            let n = cycle_allocations(&mut mpc, &gait, iterations);
             if cycle == 0 {
                 assert!(n > 0, "the first cycle builds the problem: the counter must see it");
             }
@@ -48,13 +53,7 @@ fn an_mpc_cycle_of_the_pace_and_the_bound_allocates_nothing_after_warm_up() {
             let mut gait = preset.gait().unwrap();
             let iterations = mpc.settings().iterations;
             for cycle in 0..36 {
-                let sc = Scenario::new(gait.clone(), 16, 0.02, [0.3, 0.0], BaseVelocity::new(0.3, 0.0, 0.0)).unwrap();
-                let input = sc.input();
-                let n = allocations_in(|| {
-                    mpc.prepare(&input).unwrap();
-                    let (solver, xs, us) = mpc.prepared().unwrap();
-                    solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations)).unwrap();
-                });
+                let n = cycle_allocations(&mut mpc, &gait, iterations);
                 if cycle >= 24 {
                     assert_eq!(n, 0, "{preset:?} {kind:?} cycle {cycle}: {n} allocations");
                 }
