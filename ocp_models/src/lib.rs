@@ -17,6 +17,7 @@
 //! | the Gauss–Newton products `Rᵀa_r`, `RaᵀA_rr Rb` of a residual cost | `gauss_newton.rs` | |
 //! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
 //! | rigid-body kinematics and dynamics of kinematic trees (FK, Jacobians, RNEA, CRBA, CoM, centroidal momentum) | `multibody/` | [`multibody::Model`], [`multibody::ModelBuilder`], [`multibody::Data`] |
+//! | action models and costs on rigid-body dynamics (free, contact, impulse dynamics; frame, CoM, force, friction-cone residuals) | `multibody_ocp/` | [`multibody_ocp::FreeForwardDynamics`], [`multibody_ocp::ContactForwardDynamics`], [`multibody_ocp::ImpulseDynamics`], [`multibody_ocp::MultibodyCosts`] |
 //! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
 //!
 //! Building a model from costs: put [`ResidualCost`]s in a [`CostSum`] (running) and another
@@ -43,6 +44,7 @@ mod gauss_newton;
 pub mod integrator;
 pub mod lqr;
 pub mod multibody;
+pub mod multibody_ocp;
 pub mod numdiff;
 pub mod residual;
 pub mod unicycle;

@@ -4,45 +4,17 @@
 //! world-aligned rows give the same motion, and bad contact sets are refused by name.
 
 use approx::assert_relative_eq;
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 use ocp_models::multibody::{
     contact_dynamics, forward_kinematics_vel, frame_velocity, impulse_dynamics, integrate, kinetic_energy, neutral,
-    rnea, ContactData, ContactKind, ContactSet, Data, JointLimits, JointSpec, JointType, Model, ModelBuilder,
-    ReferenceFrame, RigidContact, Se3, SpatialInertia,
+    rnea, ContactData, ContactKind, ContactSet, Data, Model, ReferenceFrame, RigidContact, Se3,
 };
 use rand::{Rng, SeedableRng};
+
+#[path = "support/legged_tree.rs"]
+mod legged_tree;
+use legged_tree::quadruped_tree;
 use rand_chacha::ChaCha8Rng;
-
-fn inertia(m: f64, com: [f64; 3]) -> SpatialInertia {
-    SpatialInertia::new(m, Vector3::from(com), Matrix3::new(3.0, 0.1, 0.0, 0.1, 2.0, 0.05, 0.0, 0.05, 2.5) * (m * 1e-3))
-        .unwrap()
-}
-
-/// A base and four three-joint legs (x, y, y axes) with a foot frame each.
-fn quadruped_tree() -> Model {
-    let mut b = ModelBuilder::new("q", "base", inertia(2.0, [0.0, 0.0, 0.0]));
-    for (i, (sx, sy)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].into_iter().enumerate() {
-        let names = [format!("hip{i}"), format!("thigh{i}"), format!("shank{i}")];
-        let parents = ["base".to_string(), names[0].clone(), names[1].clone()];
-        let places =
-            [Vector3::new(0.2 * sx, 0.1 * sy, 0.0), Vector3::new(0.0, 0.02 * sy, 0.0), Vector3::new(0.0, 0.0, -0.16)];
-        let axes = [Vector3::x(), Vector3::y(), Vector3::y()];
-        for k in 0..3 {
-            b.add_joint(JointSpec {
-                joint_name: &format!("{}_joint", names[k]),
-                body_name: &names[k],
-                parent: &parents[k],
-                placement: Se3::from_translation(places[k]),
-                joint: JointType::Revolute { axis: axes[k] },
-                inertia: inertia(0.2, [0.0, 0.01, -0.05]),
-                limits: JointLimits::UNBOUNDED,
-            })
-            .unwrap();
-        }
-        b.add_frame(&format!("foot{i}"), &names[2], Se3::from_translation(Vector3::new(0.0, 0.0, -0.16))).unwrap();
-    }
-    b.build()
-}
 
 fn random_state(model: &Model, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let q0 = neutral(model);

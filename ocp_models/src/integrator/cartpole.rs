@@ -101,7 +101,7 @@ impl DifferentialActionModel for CartPole {
         self.bounds.as_ref()
     }
     fn create_data(&self) -> DifferentialData {
-        DifferentialData::new(2, 2, 1).with_workspace(self.costs.create_data())
+        DifferentialData::new(2, 1).with_workspace(self.costs.create_data())
     }
     fn calc(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
         let CartPoleParams { cart_mass: m1, pole_mass: m2, length: l, gravity: g } = self.params;

@@ -24,18 +24,19 @@ use ocp_core::{
 use std::any::Any;
 use std::sync::Arc;
 
-/// Buffers of a [`DifferentialActionModel`] on `x = (q, v) ∈ ℝ^{nq+nv}` with `nu` controls.
+/// Buffers of a [`DifferentialActionModel`] on `x = (q, v)` (tangent `(δq, δv) ∈ ℝ^{2nv}`) with
+/// `nu` controls.
 #[derive(Debug)]
 pub struct DifferentialData {
     /// Cost rate `ℓ(x, u)`.
     pub cost: f64,
     /// Acceleration `a = f(q, v, u)`, size `nv`.
     pub a: DVector<f64>,
-    /// `∂a/∂x = [∂a/∂q ∂a/∂v]`, `nv × (nq + nv)` (Euclidean: `nq = nv` tangent directions).
+    /// `∂a/∂x = [∂a/∂q ∂a/∂v]`, `nv × 2nv` (`∂/∂q` along the tangent of the configuration).
     pub ax: DMatrix<f64>,
     /// `∂a/∂u`, `nv × nu`.
     pub au: DMatrix<f64>,
-    /// The derivatives of `ℓ` (of the cost rate; `Lx` has size `nq + nv`).
+    /// The derivatives of `ℓ` (of the cost rate; `Lx` has size `2nv`, the tangent of `x`).
     pub l: CostDerivatives,
     /// Model-specific buffers (e.g. the datas of its cost sums).
     pub workspace: Option<Box<dyn Any + Send + Sync>>,
@@ -43,8 +44,8 @@ pub struct DifferentialData {
 
 impl DifferentialData {
     /// Zeroed buffers.
-    pub fn new(nq: usize, nv: usize, nu: usize) -> Self {
-        let nx = nq + nv;
+    pub fn new(nv: usize, nu: usize) -> Self {
+        let nx = 2 * nv;
         Self {
             cost: 0.0,
             a: DVector::zeros(nv),
@@ -61,8 +62,11 @@ impl DifferentialData {
     }
 }
 
-/// Continuous-time second-order dynamics on `x = (q, v) ∈ ℝ^{nq+nv}` (Euclidean for now):
-/// acceleration `a = f(q, v, u)` and cost rate `ℓ(x, u)`, plus a terminal cost `ℓ_T(x)`.
+/// Continuous-time second-order dynamics on `x = (q, v)`: acceleration `a = f(q, v, u)` and
+/// cost rate `ℓ(x, u)`, plus a terminal cost `ℓ_T(x)`. `x` lives in ℝ^{nq+nv} (`nq = nv`) unless
+/// [`DifferentialActionModel::state`] names a manifold: then `q` lies on a configuration manifold
+/// whose tangent has size `nv` (e.g. a floating base, [`crate::multibody::MultibodyState`]) and
+/// derivatives are taken along the tangent `(δq, δv)`.
 /// Same contract as [`ocp_core::ActionModel`] (model/data split, `calc_diff` after `calc` at the
 /// same point, sizes assumed valid, no allocation).
 pub trait DifferentialActionModel: Send + Sync {
@@ -75,6 +79,11 @@ pub trait DifferentialActionModel: Send + Sync {
     /// Short name for reports.
     fn name(&self) -> &str {
         "differential model"
+    }
+    /// The state manifold of `x = (q, v)`, the product of the configuration manifold (tangent size
+    /// `nv`) and ℝ^nv, tangent `(δq, δv)`. `None` (the default): ℝ^{nq+nv}, requiring `nq = nv`.
+    fn state(&self) -> Option<&Arc<dyn StateManifold>> {
+        None
     }
     /// Control bounds, passed on by the integrators.
     fn control_bounds(&self) -> Option<&ControlBounds> {
@@ -105,16 +114,29 @@ impl IntegratorBase {
     fn new(model: Arc<dyn DifferentialActionModel>, dt: f64, scheme: &str) -> Result<Self> {
         let location = Location::Item("the integrator");
         crate::util::check_positive("dt", &location, dt)?;
-        if model.nq() != model.nv() {
-            return Err(OcpError::Dimension {
-                what: "nq (Euclidean: nq = nv)",
-                location,
-                expected: model.nv(),
-                found: model.nq(),
-            });
-        }
+        let (nq, nv) = (model.nq(), model.nv());
+        let state: Arc<dyn StateManifold> = match model.state() {
+            Some(state) => {
+                for (what, expected, found) in
+                    [("state nx (nq + nv)", nq + nv, state.nx()), ("state ndx (2 nv)", 2 * nv, state.ndx())]
+                {
+                    if expected != found {
+                        return Err(OcpError::Dimension { what, location, expected, found });
+                    }
+                }
+                state.clone()
+            }
+            None if nq != nv => {
+                return Err(OcpError::Dimension {
+                    what: "nq (a model without a state manifold is Euclidean: nq = nv)",
+                    location,
+                    expected: nv,
+                    found: nq,
+                })
+            }
+            None => Arc::new(VectorState::new(nq + nv)),
+        };
         let name = format!("{scheme}({})", model.name());
-        let state: Arc<dyn StateManifold> = Arc::new(VectorState::new(model.nq() + model.nv()));
         Ok(Self { model, state, dt, name })
     }
 

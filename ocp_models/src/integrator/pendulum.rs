@@ -96,7 +96,7 @@ impl DifferentialActionModel for Pendulum {
     }
     fn create_data(&self) -> DifferentialData {
         let p = &self.params;
-        let mut d = DifferentialData::new(1, 1, 1).with_workspace(self.costs.create_data());
+        let mut d = DifferentialData::new(1, 1).with_workspace(self.costs.create_data());
         d.ax[(0, 1)] = -p.damping;
         d.au[(0, 0)] = 1.0 / (p.mass * p.length * p.length);
         d

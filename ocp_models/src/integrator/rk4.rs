@@ -43,9 +43,18 @@ struct Rk4Workspace {
 const B: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 
 impl Rk4 {
-    /// Integrates `model` with step `dt > 0` (requires `nq = nv`).
+    /// Integrates `model` with step `dt > 0`; the state must be Euclidean (`nq = nv`, no state
+    /// manifold): the stage sums `x + c·k` are vector sums. Use [`super::SemiImplicitEuler`] on a
+    /// manifold.
     pub fn new(model: Arc<dyn DifferentialActionModel>, dt: f64) -> Result<Self> {
-        Ok(Self { base: IntegratorBase::new(model, dt, "rk4")? })
+        let base = IntegratorBase::new(model, dt, "rk4")?;
+        if !base.state.is_vector_space() {
+            return Err(ocp_core::OcpError::InvalidArgument(format!(
+                "Rk4 integrates Euclidean states only; `{}` has a state manifold (use SemiImplicitEuler)",
+                base.model.name()
+            )));
+        }
+        Ok(Self { base })
     }
     /// The time step.
     pub fn dt(&self) -> f64 {

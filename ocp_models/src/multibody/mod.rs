@@ -107,3 +107,6 @@ pub use se3::{exp3, log3, skew, Se3};
 pub use se3_tangent::{adjoint, jexp3, jexp3_inverse, jexp6, jlog6, log6};
 pub use state::MultibodyState;
 pub use urdf::{model_from_urdf_file, model_from_urdf_str, RootJoint, UrdfError};
+
+pub(crate) use kinematics::motion_pass;
+pub(crate) use momentum::{com_jacobian_at_placements, subtree_coms};

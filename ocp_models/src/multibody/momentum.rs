@@ -16,7 +16,9 @@ use super::model::Model;
 use super::motion::{Force, Motion};
 use super::spatial_matrix::mul_motion;
 
-fn subtree_coms(model: &Model, data: &mut Data) {
+/// Subtree masses and CoMs (`data.subtree_mass`, `data.subtree_com`, `data.com`) from the placements
+/// of the last forward-kinematics call.
+pub(crate) fn subtree_coms(model: &Model, data: &mut Data) {
     let nb = model.bodies.len();
     for i in 0..nb {
         let b = &model.bodies[i].inertia;
@@ -65,6 +67,13 @@ pub fn com_jacobian_into(model: &Model, data: &mut Data, q: &[f64], out: &mut DM
         });
     }
     center_of_mass(model, data, q)?;
+    com_jacobian_at_placements(model, data, out);
+    Ok(())
+}
+
+/// The CoM Jacobian of [`com_jacobian_into`] from the subtree CoMs already in `data` (after
+/// [`subtree_coms`]); `out` is 3 × nv (checked by the caller).
+pub(crate) fn com_jacobian_at_placements(model: &Model, data: &Data, out: &mut DMatrix<f64>) {
     let mtot = data.subtree_mass[0];
     for_each_unit_motion(model, data, |col, s, i| {
         let c = data.subtree_com[i];
@@ -73,7 +82,6 @@ pub fn com_jacobian_into(model: &Model, data: &mut Data, q: &[f64], out: &mut DM
             out[(r, col)] = lin[r];
         }
     });
-    Ok(())
 }
 
 /// Centroidal momentum `h_G = (p, L_G)` in world axes about the CoM (see module docs).

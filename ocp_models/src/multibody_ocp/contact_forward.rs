@@ -1,0 +1,212 @@
+//! Contact forward dynamics as a differential action model (Crocoddyl's
+//! `DifferentialActionModelContactFwdDynamics`).
+
+use super::actuation::Actuation;
+use super::costs::{MultibodyCosts, MultibodyCostsData};
+use super::point::{MultibodyPoint, Requirements};
+use super::shared::{poison, terminal_point, MultibodyBase};
+use crate::integrator::{DifferentialActionModel, DifferentialData};
+use crate::multibody::{
+    contact_dynamics, contact_dynamics_derivatives, ContactData, ContactDerivatives, ContactSet, Model, MultibodyState,
+};
+use ocp_core::{workspace, CheckOptions, CheckReport, ControlBounds, DVector, OcpError, Result, StateManifold};
+use std::sync::Arc;
+
+/// The accelerations `v̇` and contact forces `λ` of rigid contacts (a [`ContactSet`]: the
+/// contacts active at this node, with their Baumgarte gains) under `τ = S·u`,
+/// `M v̇ = τ − h + Jᵀλ`, `J v̇ + a₀ = 0` ([`contact_dynamics`]), cost rate from a
+/// [`MultibodyCosts`] whose force residuals read `λ`. Derivatives of `v̇` and `λ` from
+/// [`contact_dynamics_derivatives`], `∂/∂u = ∂/∂τ · S`. A gait switches contacts by giving each
+/// node the model of its own contact set. Terminal evaluation (Crocoddyl's `calc(x)`): kinematics
+/// and costs at `u = 0` without dynamics, the forces read as zero.
+pub struct ContactForwardDynamics {
+    base: MultibodyBase,
+    contacts: ContactSet,
+}
+
+/// Workspace: the shared point, the contact solver's buffers, the costs' data, `τ`, zero control.
+struct ContactWorkspace {
+    point: MultibodyPoint,
+    contact: ContactData,
+    derivatives: ContactDerivatives,
+    costs: MultibodyCostsData,
+    tau: DVector<f64>,
+    zero_u: DVector<f64>,
+}
+
+impl ContactForwardDynamics {
+    /// The dynamics of `state`'s model with `contacts` under `actuation`, with `costs` (on `state`,
+    /// with the actuation's `nu`; force residuals built on this `contacts`).
+    pub fn new(
+        state: Arc<MultibodyState>,
+        actuation: Actuation,
+        contacts: ContactSet,
+        costs: MultibodyCosts,
+    ) -> Result<Self> {
+        if contacts.nc() > state.model().nv {
+            return Err(OcpError::InvalidArgument(format!(
+                "{} contact rows exceed the model's {} degrees of freedom",
+                contacts.nc(),
+                state.model().nv
+            )));
+        }
+        Ok(Self { base: MultibodyBase::new(state, actuation, costs, "contact forward dynamics")?, contacts })
+    }
+    /// Adds control bounds (e.g. torque limits), passed on by the integrators.
+    pub fn with_control_bounds(mut self, bounds: ControlBounds) -> Result<Self> {
+        self.base.set_bounds(bounds)?;
+        Ok(self)
+    }
+    /// The contacts.
+    pub fn contacts(&self) -> &ContactSet {
+        &self.contacts
+    }
+    /// The costs.
+    pub fn costs(&self) -> &MultibodyCosts {
+        &self.base.costs
+    }
+    /// The quasi-static controls at the configuration of `x` (minimum-norm controls and contact
+    /// forces balancing gravity; Crocoddyl's `quasiStatic`), for initial guesses.
+    pub fn quasi_static(&self, x: &[f64]) -> Result<DVector<f64>> {
+        let b = &self.base;
+        let model: &Model = &b.model;
+        if x.len() != model.nq + model.nv {
+            return Err(OcpError::InvalidArgument(format!(
+                "quasi-static controls: x has {} entries, expected {}",
+                x.len(),
+                model.nq + model.nv
+            )));
+        }
+        let mut data = self.create_data();
+        let ws = workspace::<ContactWorkspace>(&mut data.workspace);
+        let zero = vec![0.0; model.nv];
+        contact_dynamics(model, &mut ws.point.data, &self.contacts, &mut ws.contact, &x[..model.nq], &zero, &zero)
+            .map_err(|e| OcpError::InvalidArgument(format!("quasi-static controls: {e}")))?;
+        super::shared::quasi_static(model, b.actuation, &ws.contact.jacobian, &x[..model.nq])
+    }
+
+    /// Checks the Jacobians of cost `name`'s residual at `(x, u)` against central differences
+    /// through this model's evaluation (see [`super::check_residual`]'s rule).
+    pub fn check_residual(&self, name: &str, x: &[f64], u: &[f64], options: &CheckOptions) -> Result<CheckReport> {
+        let residual = self
+            .base
+            .costs
+            .residual(name)
+            .ok_or_else(|| OcpError::InvalidArgument(format!("the model has no cost named '{name}'")))?;
+        let mut data = self.create_data();
+        let mut point_at = |x: &[f64], u: &[f64], diff: bool, k: &mut dyn FnMut(&MultibodyPoint)| {
+            self.eval(&mut data, x, Some(u), false);
+            if diff {
+                self.eval(&mut data, x, Some(u), true);
+            }
+            k(&workspace::<ContactWorkspace>(&mut data.workspace).point);
+        };
+        super::check::check_residual(name, residual.as_ref(), x, u, options, &mut point_at)
+    }
+
+    /// `(name, unweighted value)` of every cost item after the last `calc` on `data` (a data of
+    /// this model; inactive items read 0), e.g. to report a solution's cost terms.
+    pub fn cost_terms<'a>(&'a self, data: &'a DifferentialData) -> impl Iterator<Item = (&'a str, f64)> + 'a {
+        let ws = data.workspace.as_ref().and_then(|w| w.downcast_ref::<ContactWorkspace>());
+        let values = ws.map(|w| w.costs.values.as_slice()).unwrap_or(&[]);
+        self.base.costs.items().zip(values).map(|((name, _, _), &v)| (name, v))
+    }
+
+    fn eval(&self, data: &mut DifferentialData, x: &[f64], u: Option<&[f64]>, diff: bool) {
+        let b = &self.base;
+        let model: &Model = &b.model;
+        let ws = workspace::<ContactWorkspace>(&mut data.workspace);
+        let (q, v) = x.split_at(model.nq);
+        let Some(u) = u else {
+            // Terminal: kinematics and costs at u = 0, no dynamics.
+            let zero_u = ws.zero_u.as_slice();
+            if !terminal_point(model, &mut ws.point, b.needs, (q, v), diff) {
+                poison(data, diff);
+            } else if diff {
+                b.costs.calc_diff(&mut ws.costs, &ws.point, x, zero_u, 1.0, &mut data.l);
+            } else {
+                data.cost = b.costs.calc(&mut ws.costs, &ws.point, x, zero_u);
+            }
+            return;
+        };
+        b.actuation.apply(model, u, ws.tau.as_mut_slice());
+        let p = &mut ws.point;
+        let (c, tau) = (&self.contacts, ws.tau.as_slice());
+        let ok = if diff {
+            contact_dynamics_derivatives(model, &mut p.data, c, &mut ws.contact, &mut ws.derivatives, q, v, tau)
+        } else {
+            contact_dynamics(model, &mut p.data, c, &mut ws.contact, q, v, tau)
+        };
+        if ok.is_err() {
+            poison(data, diff);
+            return;
+        }
+        p.acceleration.copy_from(&ws.contact.solution);
+        p.force.copy_from(&ws.contact.force);
+        data.a.copy_from(&p.acceleration);
+        // The contact solver leaves the body twists (and, for the derivatives, the frame
+        // derivative quantities) in the data.
+        let needs = Requirements { velocities: false, ..b.needs };
+        if diff {
+            let (nv, nu, o) = (model.nv, b.nu, b.actuation.offset(model));
+            let d = &ws.derivatives;
+            data.ax.view_mut((0, 0), (nv, nv)).copy_from(&d.da_dq);
+            data.ax.view_mut((0, nv), (nv, nv)).copy_from(&d.da_dv);
+            data.au.copy_from(&d.da_dtau.columns(o, nu));
+            let nc = c.nc();
+            p.force_dx.view_mut((0, 0), (nc, nv)).copy_from(&d.df_dq);
+            p.force_dx.view_mut((0, nv), (nc, nv)).copy_from(&d.df_dv);
+            p.force_du.copy_from(&d.df_dtau.columns(o, nu));
+            p.complete_calc_diff(model, needs);
+            b.costs.calc_diff(&mut ws.costs, p, x, u, 1.0, &mut data.l);
+        } else {
+            p.complete_calc(model, needs, v);
+            data.cost = b.costs.calc(&mut ws.costs, p, x, u);
+        }
+    }
+}
+
+impl DifferentialActionModel for ContactForwardDynamics {
+    fn nq(&self) -> usize {
+        self.base.model.nq
+    }
+    fn nv(&self) -> usize {
+        self.base.model.nv
+    }
+    fn nu(&self) -> usize {
+        self.base.nu
+    }
+    fn name(&self) -> &str {
+        &self.base.name
+    }
+    fn state(&self) -> Option<&Arc<dyn StateManifold>> {
+        Some(&self.base.state)
+    }
+    fn control_bounds(&self) -> Option<&ControlBounds> {
+        self.base.bounds.as_ref()
+    }
+    fn create_data(&self) -> DifferentialData {
+        let (b, c) = (&self.base, &self.contacts);
+        let ws = ContactWorkspace {
+            point: MultibodyPoint::new(&b.model, c.nc(), b.nu),
+            contact: ContactData::new(&b.model, c),
+            derivatives: ContactDerivatives::new(&b.model, c),
+            costs: b.costs.create_data(),
+            tau: DVector::zeros(b.model.nv),
+            zero_u: DVector::zeros(b.nu),
+        };
+        DifferentialData::new(b.model.nv, b.nu).with_workspace(ws)
+    }
+    fn calc(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
+        self.eval(data, x, Some(u), false);
+    }
+    fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
+        self.eval(data, x, Some(u), true);
+    }
+    fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
+        self.eval(data, x, None, false);
+    }
+    fn calc_diff_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
+        self.eval(data, x, None, true);
+    }
+}
