@@ -86,7 +86,8 @@ impl ContactForwardDynamics {
     }
 
     /// Checks the Jacobians of cost `name`'s residual at `(x, u)` against central differences
-    /// through this model's evaluation (see [`super::check_residual`]'s rule).
+    /// through this model's evaluation: columns `[r(x ⊕ h eⱼ) − r(x ⊕ −h eⱼ)] / 2h`, the step and
+    /// tolerance of [`ocp_core::check`].
     pub fn check_residual(&self, name: &str, x: &[f64], u: &[f64], options: &CheckOptions) -> Result<CheckReport> {
         let residual = self
             .base
