@@ -100,3 +100,35 @@ fn box_solvers_return_the_projected_optimum_from_feasible_and_cold_starts() {
     }
     println!("box solvers: max |u − u*| / (1 + |u*|) = {worst_err:.2e}, projected gradient {worst_cert:.2e}");
 }
+
+/// A node without controls (an impulse of a whole-body gait) whose `Fx` is mostly zeros, in a
+/// chain of 12-state nodes: the sparse Riccati products skip its (empty) control blocks, and DDP
+/// and FDDP still return the KKT solution.
+#[test]
+fn a_sparse_node_without_controls_is_solved_exactly() {
+    use nalgebra::DMatrix;
+    use ocp_models::LqrModel;
+    use std::sync::Arc;
+    let nx = 12;
+    // Identity plus a few couplings: ≥ 8 states and sparse enough for the sparse products.
+    let mut a = DMatrix::identity(nx, nx);
+    a[(6, 0)] = 0.3;
+    a[(7, 1)] = -0.2;
+    let impulse = Arc::new(LqrModel::from_ab(a, DMatrix::zeros(nx, 0)).unwrap()) as Arc<dyn ActionModel>;
+    let build = || {
+        let mut running: Vec<Arc<dyn ActionModel>> = Vec::new();
+        for k in 0..8 {
+            running.push(if k == 4 { impulse.clone() } else { Arc::new(LqrModel::random(nx, 4, k)) });
+        }
+        let x0 = DVector::from_fn(nx, |i, _| (i as f64 * 0.37).sin());
+        ShootingProblem::new(x0, running, Arc::new(LqrModel::random(nx, 4, 99))).unwrap()
+    };
+    let mut kkt = KktSolver::new(build());
+    kkt.solve(SolveArgs::cold().max_iter(1)).unwrap();
+    for kind in [SolverKind::Ddp, SolverKind::Fddp] {
+        let mut s = DdpSolver::new(kind, build());
+        assert_eq!(s.solve(SolveArgs::cold().max_iter(10)).unwrap(), SolveStatus::Converged, "{kind:?}");
+        assert!(scaled_error(s.us(), kkt.us()) < 1e-11, "{kind:?}: {:e}", scaled_error(s.us(), kkt.us()));
+        assert_eq!(s.us()[4].len(), 0);
+    }
+}

@@ -151,15 +151,20 @@ fn q_function_sparse<A: Arith>(
     }
     let w = f.w.as_mut_slice();
     product!(fx_form; w, ndx, Init::Zero, v, ndx, fx, ndx, mx, ndx, ndx, ndx, false);
-    product!(fu_form; &mut w[ndx * ndx..], ndx, Init::Zero, v, ndx, fu, ndx, mu, ndx, ndx, nu, false);
+    if nu > 0 {
+        product!(fu_form; &mut w[ndx * ndx..], ndx, Init::Zero, v, ndx, fu, ndx, mu, ndx, ndx, nu, false);
+    }
     let wt = f.transposed.as_mut_slice();
     transpose::<A>(wt, nz, w, ndx, ndx, nz);
     let (wt, q) = (f.transposed.as_slice(), f.q.as_mut_slice());
     product!(fx_form; q, nz, Init::From(d.lxx, ndx), wt, nz, fx, ndx, mx, ndx, ndx, ndx, true);
-    let qu = &mut q[ndx * nz..];
-    product!(fu_form; qu, nz, Init::From(d.lxu, ndx), wt, nz, fu, ndx, mu, ndx, ndx, nu, false);
-    let (quu, wtu) = (&mut qu[ndx..], &wt[ndx..]);
-    product!(fu_form; quu, nz, Init::From(d.luu, nu), wtu, nz, fu, ndx, mu, nu, ndx, nu, true);
+    // A node without controls (an impulse) has no Qu, Quu blocks.
+    if nu > 0 {
+        let qu = &mut q[ndx * nz..];
+        product!(fu_form; qu, nz, Init::From(d.lxu, ndx), wt, nz, fu, ndx, mu, ndx, ndx, nu, false);
+        let (quu, wtu) = (&mut qu[ndx..], &wt[ndx..]);
+        product!(fu_form; quu, nz, Init::From(d.luu, nu), wtu, nz, fu, ndx, mu, nu, ndx, nu, true);
+    }
     let (qx, qu) = f.qv.as_mut_slice()[..nz].split_at_mut(ndx);
     gemv_t_sparse::<A>(qx, d.lx, fx, ndx, mx, vx1);
     gemv_t_sparse::<A>(qu, d.lu, fu, ndx, mu, vx1);
