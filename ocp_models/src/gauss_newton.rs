@@ -74,3 +74,59 @@ pub(crate) fn add_hessian_block(
         }
     }
 }
+
+/// `h += w·Raᵀ diag(d) Rb` row by row, over the nonzero entries of each row: row `i` adds
+/// `w·dᵢ·Ra[i, j]·Rb[i, k]` to `h[j, k]` for the nonzero `Ra[i, j]`, `Rb[i, k]`, and rows with
+/// `dᵢ = 0` (inactive barrier rows, zero weights) are skipped. For residuals whose rows are
+/// sparse (a state residual on a floating base: a 6 × 6 block and an identity) this costs
+/// `Σ nnzᵢ²` instead of the `nr·cols(Ra)·cols(Rb)` of the dense product; the result equals it up to
+/// the order of the sums. `ia`, `ib` are index scratch of at least `cols(Ra)`, `cols(Rb)`;
+/// `same` says `Rb` is `Ra` (then `ib` is unused).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn add_hessian_rows_diagonal(
+    h: &mut DMatrix<f64>,
+    w: f64,
+    ra: &DMatrix<f64>,
+    rb: &DMatrix<f64>,
+    arr: &DMatrix<f64>,
+    ia: &mut [usize],
+    ib: &mut [usize],
+    same: bool,
+) {
+    let nr = ra.nrows();
+    let (ca, cb) = (ra.ncols(), rb.ncols());
+    let (a, b, d, hn) = (ra.as_slice(), rb.as_slice(), arr.as_slice(), h.nrows());
+    let hs = h.as_mut_slice();
+    for i in 0..nr {
+        let di = w * d[i * (nr + 1)];
+        if di == 0.0 {
+            continue;
+        }
+        let mut na = 0;
+        for j in 0..ca {
+            if a[j * nr + i] != 0.0 {
+                ia[na] = j;
+                na += 1;
+            }
+        }
+        let cols_b: &[usize] = if same {
+            &ia[..na]
+        } else {
+            let mut nb = 0;
+            for k in 0..cb {
+                if b[k * nr + i] != 0.0 {
+                    ib[nb] = k;
+                    nb += 1;
+                }
+            }
+            &ib[..nb]
+        };
+        for &k in cols_b {
+            let s = di * b[k * nr + i];
+            let col = &mut hs[k * hn..(k + 1) * hn];
+            for &j in &ia[..na] {
+                col[j] += s * a[j * nr + i];
+            }
+        }
+    }
+}

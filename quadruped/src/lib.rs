@@ -12,6 +12,7 @@
 //! - [`study`]: the paper's experiments (viable regions, push recovery) and the study report.
 //! - [`sim`]: the [`sim::Simulator`] interface and the built-in point-foot physics simulator.
 //! - [`wbc`]: the 1 kHz whole-body controller (swing trajectories, inverse-dynamics QP, joint PD).
+//! - [`whole_body`]: whole-body trot and jump OCPs on the full rigid-body dynamics (Crocoddyl's gait example).
 
 pub mod baseline;
 pub mod centroidal;
@@ -24,3 +25,4 @@ pub mod robot;
 pub mod sim;
 pub mod study;
 pub mod wbc;
+pub mod whole_body;

@@ -3,7 +3,8 @@
 use super::point::{MultibodyPoint, Requirements};
 use super::residual::MultibodyResidual;
 use crate::activation::Activation;
-use crate::gauss_newton::{add_gradient, add_hessian_block};
+use crate::gauss_newton::{add_gradient, add_hessian_block, add_hessian_rows_diagonal};
+use crate::residual::JacobianBlock;
 use crate::residual::ResidualData;
 use ocp_core::{CostDerivatives, DMatrix, DVector, Location, OcpError, Result, StateManifold};
 use std::sync::Arc;
@@ -24,6 +25,9 @@ struct ItemData {
     arr: DMatrix<f64>,
     arr_rx: DMatrix<f64>,
     arr_ru: DMatrix<f64>,
+    /// Column indices of one row's nonzeros in `Rx` and `Ru`.
+    idx_x: Vec<usize>,
+    idx_u: Vec<usize>,
 }
 
 /// Buffers of a [`MultibodyCosts`], one per item (active or not).
@@ -139,6 +143,8 @@ impl MultibodyCosts {
                     arr: DMatrix::zeros(nr, nr),
                     arr_rx: DMatrix::zeros(nr, ndx),
                     arr_ru: DMatrix::zeros(nr, self.nu),
+                    idx_x: vec![0; ndx],
+                    idx_u: vec![0; self.nu],
                 }
             })
             .collect();
@@ -181,7 +187,19 @@ impl MultibodyCosts {
             add_gradient(&mut out.lx, w, bx, &res.rx, &d.ar);
             add_gradient(&mut out.lu, w, bu, &res.ru, &d.ar);
             let (bxr, bur) = ((bx, &res.rx), (bu, &res.ru));
-            add_hessian_block(&mut out.lxx, w, bxr, bxr, &d.arr, diagonal, &mut d.arr_rx);
+            if diagonal && bx == JacobianBlock::General {
+                // Row by row over the nonzeros: state residuals on a floating base and barriers
+                // with inactive rows are mostly zeros.
+                let (ix, iu) = (&mut d.idx_x, &mut d.idx_u);
+                add_hessian_rows_diagonal(&mut out.lxx, w, &res.rx, &res.rx, &d.arr, ix, iu, true);
+                if bu == JacobianBlock::General {
+                    add_hessian_rows_diagonal(&mut out.lxu, w, &res.rx, &res.ru, &d.arr, ix, iu, false);
+                    add_hessian_rows_diagonal(&mut out.luu, w, &res.ru, &res.ru, &d.arr, iu, ix, true);
+                    continue;
+                }
+            } else {
+                add_hessian_block(&mut out.lxx, w, bxr, bxr, &d.arr, diagonal, &mut d.arr_rx);
+            }
             add_hessian_block(&mut out.lxu, w, bxr, bur, &d.arr, diagonal, &mut d.arr_ru);
             add_hessian_block(&mut out.luu, w, bur, bur, &d.arr, diagonal, &mut d.arr_ru);
         }

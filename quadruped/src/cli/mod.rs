@@ -9,3 +9,4 @@ pub mod study;
 pub mod study_plots;
 pub mod walk;
 pub mod walk_plots;
+pub mod whole_body;
