@@ -17,11 +17,10 @@
 //!   of their local counterpart `y` (and `k_p R J_lin` for a point's world position error).
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use ocp_core::cholesky::{solve_in_place, solve_lower_in_place, solve_upper_in_place};
 
 use super::contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 use super::data::Data;
-use super::error::Result;
+use super::error::{check_vec, MultibodyError, Result};
 use super::jacobian::frame_jacobian_into;
 use super::kinematics::{forward_pass, frame_classical_acceleration, frame_velocity, ReferenceFrame};
 use super::kinematics_derivatives::{
@@ -60,7 +59,10 @@ pub struct ContactDerivatives {
     z: DVector<f64>,
     w: DVector<f64>,
     zero_v: DVector<f64>,
-    t: DVector<f64>,
+    /// Right-hand sides and solutions of the differentiated KKT system, row-major
+    /// (`nv × 3nv` and `nc × 3nv`), so that the substitutions run along contiguous rows.
+    rows_a: Vec<f64>,
+    rows_f: Vec<f64>,
 }
 
 impl ContactDerivatives {
@@ -84,7 +86,8 @@ impl ContactDerivatives {
             z: DVector::zeros(nv),
             w: DVector::zeros(nv),
             zero_v: DVector::zeros(nv),
-            t: DVector::zeros(nc),
+            rows_a: vec![0.0; nv * 3 * nv],
+            rows_f: vec![0.0; nc * 3 * nv],
         }
     }
 }
@@ -247,37 +250,137 @@ fn velocity_rows(model: &Model, data: &Data, c: &RigidContact, row: usize, dd: &
     Ok(())
 }
 
-/// Solves the differentiated KKT system column by column (module docs): `rhs₁` is `−rx` (or `I`
-/// for `τ`), `rhs₂` is `−c` (or `0`).
-fn solve_columns(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, which: usize) {
+/// `row_i −= s·row_k` for rows `i ≠ k` of a row-major buffer with rows of length `m`.
+#[inline(always)]
+fn axpy_rows(buf: &mut [f64], m: usize, i: usize, k: usize, s: f64) {
+    let (dst, src) = if i > k {
+        let (lo, hi) = buf.split_at_mut(i * m);
+        (&mut hi[..m], &lo[k * m..(k + 1) * m])
+    } else {
+        let (lo, hi) = buf.split_at_mut(k * m);
+        (&mut lo[i * m..(i + 1) * m], &hi[..m])
+    };
+    for (d, x) in dst.iter_mut().zip(src) {
+        *d -= s * x;
+    }
+}
+
+/// `L·X = B` in place on the `n` rows (length `m`) of `b` (`L` column-major lower, `n × n`).
+#[inline(always)]
+fn solve_lower_rows(l: &[f64], n: usize, b: &mut [f64], m: usize) {
+    for k in 0..n {
+        let inv = 1.0 / l[k * n + k];
+        b[k * m..(k + 1) * m].iter_mut().for_each(|x| *x *= inv);
+        for i in k + 1..n {
+            axpy_rows(b, m, i, k, l[k * n + i]);
+        }
+    }
+}
+
+/// `Lᵀ·X = B` in place on the `n` rows (length `m`) of `b`.
+#[inline(always)]
+fn solve_upper_rows(l: &[f64], n: usize, b: &mut [f64], m: usize) {
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            axpy_rows(b, m, i, k, l[i * n + k]);
+        }
+        let inv = 1.0 / l[i * n + i];
+        b[i * m..(i + 1) * m].iter_mut().for_each(|x| *x *= inv);
+    }
+}
+
+/// Solves the differentiated KKT system for the first `blocks` derivative blocks at once
+/// (module docs): `rhs₁` is `−rx_q`, `−rx_v` (or `I` for `τ`), `rhs₂` is `−c_q`, `−c_v` (or
+/// `0`), one column per coordinate. The `blocks·nv` right-hand sides are stored as rows of length
+/// `m = blocks·nv`, so every substitution step is a contiguous (vectorised) row update:
+/// `z = L⁻¹rhs₁`, `dλ = S⁻¹(rhs₂ − Yᵀz)`, `dv̇ = L⁻ᵀ(z + Y dλ)`. Compiled for AVX when the CPU
+/// has it (separate multiplies and adds: the same bits as the baseline build).
+fn solve_blocks(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, blocks: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX is available (checked just above).
+            unsafe { solve_blocks_avx(model, cd, dd, blocks) };
+            return;
+        }
+    }
+    solve_blocks_kernel(model, cd, dd, blocks);
+}
+
+/// [`solve_blocks_kernel`] compiled with AVX.
+///
+/// # Safety
+/// The CPU must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn solve_blocks_avx(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, blocks: usize) {
+    solve_blocks_kernel(model, cd, dd, blocks);
+}
+
+/// The body of [`solve_blocks`].
+#[inline(always)]
+fn solve_blocks_kernel(model: &Model, cd: &ContactData, dd: &mut ContactDerivatives, blocks: usize) {
     let (nv, nc) = (model.nv, cd.force.len());
-    for col in 0..nv {
+    let m = blocks * nv;
+    let (za, zf) = (&mut dd.rows_a[..nv * m], &mut dd.rows_f[..nc * m]);
+    for b in 0..blocks {
+        for col in 0..nv {
+            let c = b * nv + col;
+            for i in 0..nv {
+                za[i * m + c] = match b {
+                    0 => -dd.rx_q[(i, col)],
+                    1 => -dd.rx_v[(i, col)],
+                    _ => f64::from(u8::from(i == col)),
+                };
+            }
+            for r in 0..nc {
+                zf[r * m + c] = match b {
+                    0 => -dd.c_q[(r, col)],
+                    1 => -dd.c_v[(r, col)],
+                    _ => 0.0,
+                };
+            }
+        }
+    }
+    let (l, y) = (cd.mass_factor.as_slice(), cd.y.as_slice());
+    solve_lower_rows(l, nv, za, m);
+    for r in 0..nc {
+        let dst = &mut zf[r * m..(r + 1) * m];
         for i in 0..nv {
-            dd.z[i] = match which {
-                0 => -dd.rx_q[(i, col)],
-                1 => -dd.rx_v[(i, col)],
-                _ => f64::from(u8::from(i == col)),
-            };
+            let s = y[r * nv + i];
+            for (d, x) in dst.iter_mut().zip(&za[i * m..(i + 1) * m]) {
+                *d -= s * x;
+            }
         }
+    }
+    let sf = cd.schur_factor.as_slice();
+    solve_lower_rows(sf, nc, zf, m);
+    solve_upper_rows(sf, nc, zf, m);
+    for i in 0..nv {
+        let dst = &mut za[i * m..(i + 1) * m];
         for r in 0..nc {
-            dd.t[r] = match which {
-                0 => -dd.c_q[(r, col)],
-                1 => -dd.c_v[(r, col)],
-                _ => 0.0,
-            };
+            let s = y[r * nv + i];
+            for (d, x) in dst.iter_mut().zip(&zf[r * m..(r + 1) * m]) {
+                *d += s * x;
+            }
         }
-        solve_lower_in_place(cd.mass_factor.as_slice(), nv, dd.z.as_mut_slice());
-        dd.t.gemv_tr(-1.0, &cd.y, &dd.z, 1.0);
-        solve_in_place(cd.schur_factor.as_slice(), nc, dd.t.as_mut_slice());
-        dd.z.gemv(1.0, &cd.y, &dd.t, 1.0);
-        solve_upper_in_place(cd.mass_factor.as_slice(), nv, dd.z.as_mut_slice());
-        let (da, df) = match which {
+    }
+    solve_upper_rows(l, nv, za, m);
+    for b in 0..blocks {
+        let (da, df) = match b {
             0 => (&mut dd.da_dq, &mut dd.df_dq),
             1 => (&mut dd.da_dv, &mut dd.df_dv),
             _ => (&mut dd.da_dtau, &mut dd.df_dtau),
         };
-        da.column_mut(col).copy_from(&dd.z);
-        df.column_mut(col).copy_from(&dd.t);
+        for col in 0..nv {
+            let c = b * nv + col;
+            for i in 0..nv {
+                da[(i, col)] = za[i * m + c];
+            }
+            for r in 0..nc {
+                df[(r, col)] = zf[r * m + c];
+            }
+        }
     }
 }
 
@@ -295,7 +398,29 @@ pub fn contact_dynamics_derivatives(
     tau: &[f64],
 ) -> Result<()> {
     contact_dynamics(model, data, contacts, cd, q, v, tau)?;
-    let cd: &ContactData = cd;
+    contact_derivatives_at_solution(model, data, contacts, cd, dd, q, v)
+}
+
+/// The derivatives of [`contact_dynamics_derivatives`] when `cd` already holds the result of
+/// [`contact_dynamics`] at `(q, v, τ)` (an action model's `calc_diff` after its `calc`): the
+/// factorisation and the solution are reused, not recomputed.
+pub fn contact_derivatives_at_solution(
+    model: &Model,
+    data: &mut Data,
+    contacts: &ContactSet,
+    cd: &ContactData,
+    dd: &mut ContactDerivatives,
+    q: &[f64],
+    v: &[f64],
+) -> Result<()> {
+    check_vec("v", v, model.nv)?;
+    if cd.solution.len() != model.nv || cd.force.len() != contacts.nc() {
+        return Err(MultibodyError::WrongSize {
+            what: "contact data (built for another model or contact set)",
+            expected: contacts.nc(),
+            got: cd.force.len(),
+        });
+    }
     let a = cd.solution.as_slice();
     rnea_derivatives(model, data, q, v, a)?;
     dd.rx_q.copy_from(&data.dtau_dq);
@@ -306,9 +431,7 @@ pub fn contact_dynamics_derivatives(
         frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
         constraint_rows(model, data, c, contacts.offset(k), dd)?;
     }
-    for which in 0..3 {
-        solve_columns(model, cd, dd, which);
-    }
+    solve_blocks(model, cd, dd, 3);
     Ok(())
 }
 
@@ -352,8 +475,6 @@ pub fn impulse_dynamics_derivatives(
         frame_jacobian_into(model, data, c.frame, ReferenceFrame::Local, &mut dd.jac)?;
         velocity_rows(model, data, c, contacts.offset(k), dd)?;
     }
-    for which in 0..2 {
-        solve_columns(model, cd, dd, which);
-    }
+    solve_blocks(model, cd, dd, 2);
     Ok(())
 }

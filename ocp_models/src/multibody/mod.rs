@@ -37,7 +37,7 @@
 //! | derivatives of forward dynamics | `aba_derivatives.rs` | [`aba_derivatives`] |
 //! | frame velocity and acceleration derivatives | `kinematics_derivatives.rs` | [`kinematics_derivatives`], [`frame_velocity_derivatives`], [`frame_acceleration_derivatives`], [`frame_classical_acceleration_derivatives`], [`frame_acceleration`] |
 //! | rigid contact dynamics (KKT by Schur complement, Baumgarte gains) and impulse dynamics | `contact_dynamics.rs` | [`ContactSet`], [`RigidContact`], [`ContactData`], [`contact_dynamics`], [`impulse_dynamics`] |
-//! | derivatives of contact and impulse dynamics | `contact_derivatives.rs` | [`contact_dynamics_derivatives`], [`impulse_dynamics_derivatives`], [`ContactDerivatives`] |
+//! | derivatives of contact and impulse dynamics | `contact_derivatives.rs` | [`contact_dynamics_derivatives`], [`contact_derivatives_at_solution`], [`impulse_dynamics_derivatives`], [`ContactDerivatives`] |
 //! | centre of mass, centroidal momentum | `momentum.rs` | [`center_of_mass`], [`com_jacobian_into`], [`centroidal_momentum`], [`centroidal_momentum_matrix_into`] |
 //! | errors | `error.rs` | [`MultibodyError`] |
 //! | models from URDF files | `urdf/` | [`model_from_urdf_str`], [`model_from_urdf_file`], [`RootJoint`], [`UrdfError`] |
@@ -81,7 +81,9 @@ pub use aba_derivatives::aba_derivatives;
 pub use builder::{JointSpec, ModelBuilder};
 pub use configuration::{integrate, neutral, root_placement, write_base};
 pub use configuration_space::ConfigurationSpace;
-pub use contact_derivatives::{contact_dynamics_derivatives, impulse_dynamics_derivatives, ContactDerivatives};
+pub use contact_derivatives::{
+    contact_derivatives_at_solution, contact_dynamics_derivatives, impulse_dynamics_derivatives, ContactDerivatives,
+};
 pub use contact_dynamics::{contact_dynamics, impulse_dynamics, ContactData, ContactKind, ContactSet, RigidContact};
 pub use crba::crba;
 pub use data::Data;

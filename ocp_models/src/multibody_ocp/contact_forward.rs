@@ -7,7 +7,7 @@ use super::point::{MultibodyPoint, Requirements};
 use super::shared::{poison, terminal_point, MultibodyBase};
 use crate::integrator::{DifferentialActionModel, DifferentialData};
 use crate::multibody::{
-    contact_dynamics, contact_dynamics_derivatives, ContactData, ContactDerivatives, ContactSet, Model, MultibodyState,
+    contact_derivatives_at_solution, contact_dynamics, ContactData, ContactDerivatives, ContactSet, Model, MultibodyState,
 };
 use ocp_core::{workspace, CheckOptions, CheckReport, ControlBounds, DVector, OcpError, Result, StateManifold};
 use std::sync::Arc;
@@ -134,7 +134,8 @@ impl ContactForwardDynamics {
         let p = &mut ws.point;
         let (c, tau) = (&self.contacts, ws.tau.as_slice());
         let ok = if diff {
-            contact_dynamics_derivatives(model, &mut p.data, c, &mut ws.contact, &mut ws.derivatives, q, v, tau)
+            // `calc` left the solution at this point in `ws.contact` (calc_diff follows calc).
+            contact_derivatives_at_solution(model, &mut p.data, c, &ws.contact, &mut ws.derivatives, q, v)
         } else {
             contact_dynamics(model, &mut p.data, c, &mut ws.contact, q, v, tau)
         };
