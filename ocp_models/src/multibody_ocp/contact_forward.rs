@@ -7,7 +7,8 @@ use super::point::{MultibodyPoint, Requirements};
 use super::shared::{poison, terminal_point, MultibodyBase};
 use crate::integrator::{DifferentialActionModel, DifferentialData};
 use crate::multibody::{
-    contact_derivatives_at_solution, contact_dynamics, ContactData, ContactDerivatives, ContactSet, Model, MultibodyState,
+    contact_derivatives_at_solution, contact_dynamics, ContactData, ContactDerivatives, ContactSet, Model,
+    MultibodyState,
 };
 use ocp_core::{workspace, CheckOptions, CheckReport, ControlBounds, DVector, OcpError, Result, StateManifold};
 use std::sync::Arc;
