@@ -53,7 +53,8 @@ pub fn reaching_costs(
 }
 
 /// A node: the arm's forward dynamics (every joint driven, torques bounded by the URDF's efforts)
-/// with these costs, integrated over `dt` by semi-implicit Euler.
+/// with these costs, integrated over `dt` by semi-implicit Euler; returns both.
+#[allow(clippy::type_complexity)]
 pub fn node(
     state: &Arc<MultibodyState>,
     costs: MultibodyCosts,
