@@ -11,7 +11,31 @@ pub(crate) fn add_gradient(g: &mut DVector<f64>, w: f64, block: JacobianBlock, r
     match block {
         JacobianBlock::Zero => {}
         JacobianBlock::Identity => g.axpy(w, a, 1.0),
+        JacobianBlock::IdentityBut(k) => {
+            let n = g.len();
+            g.rows_mut(0, k).gemv_tr(w, &r.view((0, 0), (k, k)), &a.rows(0, k), 1.0);
+            g.rows_mut(k, n - k).axpy(w, &a.rows(k, n - k), 1.0);
+        }
         JacobianBlock::General => g.gemv_tr(w, r, a, 1.0),
+    }
+}
+
+/// `h += w·Rᵀ diag(d) R` for `R` of structure [`JacobianBlock::IdentityBut`]`(k)`: the leading
+/// block `R_kᵀ D_k R_k` and the diagonal `dᵢ` beyond it (`arr` diagonal, `nr × nr`).
+pub(crate) fn add_hessian_identity_but(h: &mut DMatrix<f64>, w: f64, k: usize, r: &DMatrix<f64>, arr: &DMatrix<f64>) {
+    let n = r.nrows();
+    let (rs, d) = (r.as_slice(), arr.as_slice());
+    for c in 0..k {
+        for j in 0..k {
+            let mut s = 0.0;
+            for i in 0..k {
+                s += rs[j * n + i] * d[i * (n + 1)] * rs[c * n + i];
+            }
+            h[(j, c)] += w * s;
+        }
+    }
+    for i in k..n {
+        h[(i, i)] += w * d[i * (n + 1)];
     }
 }
 
@@ -29,7 +53,10 @@ pub(crate) fn add_hessian_block(
     diagonal: bool,
     scratch: &mut DMatrix<f64>,
 ) {
-    use JacobianBlock::{General, Identity, Zero};
+    use JacobianBlock::{General, Identity, IdentityBut, Zero};
+    // A block that is the identity but for a leading block is held whole: dense products.
+    let dense = |b| if let IdentityBut(_) = b { General } else { b };
+    let (ba, bb) = (dense(ba), dense(bb));
     match (ba, bb) {
         (Zero, _) | (_, Zero) => {}
         (Identity, Identity) if diagonal => {
@@ -128,5 +155,36 @@ pub(crate) fn add_hessian_rows_diagonal(
                 col[j] += s * a[j * nr + i];
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The structured products equal the dense ones: the leading-block Hessian and gradient, and
+    /// the row-by-row Hessian (up to the order of the sums).
+    #[test]
+    fn structured_products_equal_the_dense_ones() {
+        let (n, k) = (10, 6);
+        let mut r = DMatrix::identity(n, n);
+        for c in 0..k {
+            for i in 0..k {
+                r[(i, c)] = ((i * 7 + c * 3) as f64 * 0.41).sin();
+            }
+        }
+        let arr = DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| if i == 2 { 0.0 } else { 0.5 + i as f64 }));
+        let a = DVector::from_fn(n, |i, _| (i as f64 * 0.3).cos());
+        let dense_h = r.transpose() * &arr * &r * 2.0;
+        let dense_g = r.transpose() * &a * 2.0;
+        let mut h = DMatrix::zeros(n, n);
+        add_hessian_identity_but(&mut h, 2.0, k, &r, &arr);
+        assert!((&h - &dense_h).amax() < 1e-14);
+        let mut g = DVector::zeros(n);
+        add_gradient(&mut g, 2.0, JacobianBlock::IdentityBut(k), &r, &a);
+        assert!((&g - &dense_g).amax() < 1e-14);
+        let (mut h2, mut ia, mut ib) = (DMatrix::zeros(n, n), vec![0; n], vec![0; n]);
+        add_hessian_rows_diagonal(&mut h2, 2.0, &r, &r, &arr, &mut ia, &mut ib, true);
+        assert!((&h2 - &dense_h).amax() < 1e-14);
     }
 }

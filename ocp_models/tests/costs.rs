@@ -1,6 +1,8 @@
 //! Activations, residuals, residual costs and cost sums, through a cost-only action model.
 
 mod common;
+#[path = "support/legged_tree.rs"]
+mod legged_tree;
 
 use common::*;
 use nalgebra::{DMatrix, DVector};
@@ -249,8 +251,10 @@ fn stage_costs_tracking_validates_sizes() {
 /// ones: identity `Rx` on a vector space only.
 #[test]
 fn declared_jacobian_blocks_hold_at_random_points() {
-    use ocp_models::JacobianBlock::{General, Identity, Zero};
+    use ocp_models::JacobianBlock::{General, Identity, IdentityBut, Zero};
     let s = state();
+    let arm = Arc::new(ocp_models::multibody::MultibodyState::new(Arc::new(legged_tree::quadruped_tree())));
+    let floating: Arc<dyn StateManifold> = arm.clone();
     let product: Arc<dyn StateManifold> = Arc::new(ocp_core::ProductState::augmented(Arc::new(VectorState::new(2)), 2));
     let cases: Vec<(Arc<dyn Residual>, [JacobianBlock; 2])> = vec![
         (
@@ -263,6 +267,10 @@ fn declared_jacobian_blocks_hold_at_random_points() {
         ),
         (Arc::new(ControlResidual::new(s.clone(), DVector::from_vec(vec![0.5, -1.0, 2.0])).unwrap()), [Zero, Identity]),
         (linear(5, 1), [General, General]),
+        (
+            Arc::new(StateResidual::new(floating.clone(), floating.random(&mut rng(3)), 2).unwrap()),
+            [IdentityBut(6), Zero],
+        ),
     ];
     let mut r = rng(11);
     for (k, (res, want)) in cases.into_iter().enumerate() {
@@ -277,6 +285,11 @@ fn declared_jacobian_blocks_hold_at_random_points() {
                 match block {
                     Zero => assert_eq!(m.amax(), 0.0, "residual {k}: a zero block is not zero"),
                     Identity => assert_eq!(*m, DMatrix::identity(m.nrows(), m.ncols()), "residual {k}"),
+                    IdentityBut(b) => {
+                        let mut rest = m.clone();
+                        rest.view_mut((0, 0), (*b, *b)).fill_with_identity();
+                        assert_eq!(rest, DMatrix::identity(m.nrows(), m.ncols()), "residual {k}: outside the block");
+                    }
                     General => {}
                 }
             }

@@ -46,7 +46,8 @@ struct Args {
     /// Maximum iterations.
     #[arg(long, default_value_t = 100)]
     max_iter: usize,
-    /// Solve this many more times from the same guess and report the median time per iteration.
+    /// Solve this many more times from the same guess and report the median and the smallest time
+    /// per iteration.
     #[arg(long, default_value_t = 0)]
     repeat: usize,
     /// Output folder.
@@ -68,6 +69,7 @@ struct Report {
     stop: f64,
     ms_per_iteration: f64,
     median_ms_per_iteration: Option<f64>,
+    min_ms_per_iteration: Option<f64>,
 }
 
 fn new_solver(kind: SolverArg, gp: GaitProblem) -> DdpSolver {
@@ -117,6 +119,7 @@ fn run(args: &Args, gait: &'static str) -> Result<(Report, Trajectory), Box<dyn 
         stop: solver.stop(),
         ms_per_iteration: 1e3 * elapsed / run_iterations as f64,
         median_ms_per_iteration: per_iteration.get(per_iteration.len() / 2).map(|s| 1e3 * s),
+        min_ms_per_iteration: per_iteration.first().map(|s| 1e3 * s),
     };
     let tr = Trajectory::new(&builder, &nodes, solver.xs(), solver.us())?;
     Ok((report, tr))
@@ -133,6 +136,7 @@ fn summary_json(r: &Report) -> serde_json::Value {
         "stop": r.stop,
         "ms_per_iteration_first_solve": r.ms_per_iteration,
         "median_ms_per_iteration": r.median_ms_per_iteration,
+        "min_ms_per_iteration": r.min_ms_per_iteration,
     })
 }
 
@@ -155,7 +159,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for gait in gaits {
         let (r, tr) = run(&args, gait)?;
         let timing = match r.median_ms_per_iteration {
-            Some(m) => format!("{:.3} ms/iteration (median of {} solves)", m, args.repeat),
+            Some(m) => format!(
+                "{m:.3} ms/iteration (median of {} solves; fastest {:.3})",
+                args.repeat,
+                r.min_ms_per_iteration.unwrap_or(m)
+            ),
             None => format!("{:.3} ms/iteration (first solve)", r.ms_per_iteration),
         };
         println!(

@@ -107,6 +107,17 @@ pub fn check_state(
     let twice = &ji1 * 2.0;
     blocks.push(BlockReport::compare("Jint add-mode", n, n, acc.as_slice(), twice.as_slice(), IDENTITY_TOL));
 
+    // The declared structure of Jdiff,x1: the identity outside a leading block that
+    // `jdiff_leading_block` reproduces.
+    if let Some(k) = state.diff_identity_but() {
+        let mut structured = DMatrix::<f64>::identity(n, n);
+        if k > 0 && k <= n {
+            state.jdiff_leading_block(x0, x1, structured.view_mut((0, 0), (k, k)));
+        }
+        let name = "Jdiff,x1 structure (diff_identity_but)";
+        blocks.push(BlockReport::compare(name, n, n, structured.as_slice(), jd1.as_slice(), IDENTITY_TOL));
+    }
+
     // Transport equals the explicit product.
     let probe = DMatrix::from_fn(n, n + 1, |i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
     for (name, arg, jac) in [("transport/x", Argument::First, &ji0), ("transport/dx", Argument::Second, &ji1)] {

@@ -30,6 +30,18 @@ pub trait StateManifold: Send + Sync + Debug {
     fn is_vector_space(&self) -> bool {
         false
     }
+    /// `Some(k)` when, at every point, `∂(x1 ⊖ x0)/∂x1` is the identity outside its leading
+    /// `k × k` block (and zero off that block): e.g. `k = 6` for a floating base followed by
+    /// Euclidean coordinates. Residuals declare the structure so that costs skip the identity
+    /// part. Default `None` (no such structure known).
+    fn diff_identity_but(&self) -> Option<usize> {
+        None
+    }
+    /// The leading `k × k` block of `∂(x1 ⊖ x0)/∂x1` into `block`, for a manifold whose
+    /// [`Self::diff_identity_but`] is `Some(k)` (the rest of the Jacobian is the identity); a
+    /// manifold reporting `Some(k > 0)` must implement it (the derivative checker tests it through
+    /// any state residual). The default writes nothing.
+    fn jdiff_leading_block(&self, _x0: &[f64], _x1: &[f64], _block: DMatrixViewMut<'_, f64>) {}
     /// A random point drawn from `rng` (seed it for reproducible tests).
     fn random(&self, rng: &mut dyn RngCore) -> DVector<f64>;
     /// `out = x ⊕ dx`.

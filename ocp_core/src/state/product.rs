@@ -104,6 +104,20 @@ impl StateManifold for ProductState {
         self.a.jintegrate(&x[..na], &dx[..nda], block(&mut first, 0, nda), block(&mut second, 0, nda), op);
         self.b.jintegrate(&x[na..], &dx[nda..], block(&mut first, nda, ndb), block(&mut second, nda, ndb), op);
     }
+    /// The first factor's leading block when the second factor is a vector space (`ℝⁿ`, or a
+    /// leading block of size 0).
+    fn diff_identity_but(&self) -> Option<usize> {
+        let second_euclidean = self.b.is_vector_space() || self.b.diff_identity_but() == Some(0);
+        let first = if self.a.is_vector_space() { Some(0) } else { self.a.diff_identity_but() };
+        match first {
+            Some(k) if k > 0 && second_euclidean => Some(k),
+            _ => None,
+        }
+    }
+    fn jdiff_leading_block(&self, x0: &[f64], x1: &[f64], block: DMatrixViewMut<'_, f64>) {
+        let na = self.a.nx();
+        self.a.jdiff_leading_block(&x0[..na], &x1[..na], block);
+    }
     fn jintegrate_transport(&self, x: &[f64], dx: &[f64], mut j: DMatrixViewMut<'_, f64>, arg: Argument) {
         let (na, nda) = (self.a.nx(), self.a.ndx());
         let (ncols, ndb) = (j.ncols(), self.b.ndx());

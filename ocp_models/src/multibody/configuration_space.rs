@@ -88,6 +88,16 @@ impl StateManifold for ConfigurationSpace {
     fn is_vector_space(&self) -> bool {
         !self.floating()
     }
+    /// The free-flyer's 6 × 6 block (joints are Euclidean).
+    fn diff_identity_but(&self) -> Option<usize> {
+        Some(if self.floating() { 6 } else { 0 })
+    }
+    /// `Jlog6(M0⁻¹ M1)`, the free-flyer's block of `∂(x1 ⊖ x0)/∂x1`.
+    fn jdiff_leading_block(&self, x0: &[f64], x1: &[f64], mut block: DMatrixViewMut<'_, f64>) {
+        if self.floating() {
+            block.copy_from(&jlog6(&base(x0).inv_compose(&base(x1))));
+        }
+    }
     /// The neutral configuration.
     fn zero(&self) -> DVector<f64> {
         DVector::from_vec(neutral(&self.model))

@@ -43,6 +43,13 @@ impl StateManifold for MultibodyState {
     fn is_vector_space(&self) -> bool {
         !self.model.has_floating_base()
     }
+    /// The free-flyer's 6 × 6 block of `∂q`; joints and velocities are Euclidean.
+    fn diff_identity_but(&self) -> Option<usize> {
+        Some(if self.model.has_floating_base() { 6 } else { 0 })
+    }
+    fn jdiff_leading_block(&self, x0: &[f64], x1: &[f64], block: DMatrixViewMut<'_, f64>) {
+        self.product.jdiff_leading_block(x0, x1, block);
+    }
     /// The neutral configuration and zero velocity.
     fn zero(&self) -> DVector<f64> {
         self.product.zero()

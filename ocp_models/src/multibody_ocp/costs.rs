@@ -3,7 +3,7 @@
 use super::point::{MultibodyPoint, Requirements};
 use super::residual::MultibodyResidual;
 use crate::activation::Activation;
-use crate::gauss_newton::{add_gradient, add_hessian_block, add_hessian_rows_diagonal};
+use crate::gauss_newton::{add_gradient, add_hessian_block, add_hessian_identity_but, add_hessian_rows_diagonal};
 use crate::residual::JacobianBlock;
 use crate::residual::ResidualData;
 use ocp_core::{CostDerivatives, DMatrix, DVector, Location, OcpError, Result, StateManifold};
@@ -187,6 +187,11 @@ impl MultibodyCosts {
             add_gradient(&mut out.lx, w, bx, &res.rx, &d.ar);
             add_gradient(&mut out.lu, w, bu, &res.ru, &d.ar);
             let (bxr, bur) = ((bx, &res.rx), (bu, &res.ru));
+            if let (true, JacobianBlock::IdentityBut(k), JacobianBlock::Zero) = (diagonal, bx, bu) {
+                // A state residual on a floating base: a k × k block and a diagonal.
+                add_hessian_identity_but(&mut out.lxx, w, k, &res.rx, &d.arr);
+                continue;
+            }
             if diagonal && bx == JacobianBlock::General {
                 // Row by row over the nonzeros: state residuals on a floating base and barriers
                 // with inactive rows are mostly zeros.

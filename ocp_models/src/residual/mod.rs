@@ -27,6 +27,9 @@ pub enum JacobianBlock {
     Zero,
     /// The identity everywhere (the block is square).
     Identity,
+    /// The identity outside its leading `k × k` block, zero off that block (square; e.g. a state
+    /// residual on a floating base, `k = 6`). The data holds the whole block.
+    IdentityBut(usize),
     /// Anything else.
     General,
 }

@@ -42,15 +42,21 @@ impl Residual for StateResidual {
     fn nu(&self) -> usize {
         self.nu
     }
-    /// `Rx = I` on a vector space, `Ru = 0`.
+    /// `Rx = I` on a vector space, the identity but a leading block when the manifold says so
+    /// ([`StateManifold::diff_identity_but`]), `Ru = 0`.
     fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
-        let rx = if self.state.is_vector_space() { JacobianBlock::Identity } else { JacobianBlock::General };
+        let rx = match self.state.diff_identity_but() {
+            _ if self.state.is_vector_space() => JacobianBlock::Identity,
+            Some(k) if k > 0 => JacobianBlock::IdentityBut(k),
+            _ => JacobianBlock::General,
+        };
         [rx, JacobianBlock::Zero]
     }
-    /// Buffers with `Rx = I` prefilled on a vector space (constant there).
+    /// Buffers with `Rx = I` prefilled on a vector space (constant there), and outside the
+    /// leading block when the Jacobian is the identity but that block.
     fn create_data(&self) -> ResidualData {
         let mut d = ResidualData::new(self.nr(), self.state.ndx(), self.nu);
-        if self.state.is_vector_space() {
+        if matches!(self.jacobian_blocks()[0], JacobianBlock::Identity | JacobianBlock::IdentityBut(_)) {
             d.rx.fill_with_identity();
         }
         d
@@ -59,9 +65,12 @@ impl Residual for StateResidual {
         self.state.diff(self.xref.as_slice(), x, data.r.as_mut_slice());
     }
     fn calc_diff(&self, data: &mut ResidualData, x: &[f64], _u: &[f64]) {
-        if self.state.is_vector_space() {
-            return;
+        match self.jacobian_blocks()[0] {
+            JacobianBlock::Identity => {}
+            JacobianBlock::IdentityBut(k) => {
+                self.state.jdiff_leading_block(self.xref.as_slice(), x, data.rx.view_mut((0, 0), (k, k)));
+            }
+            _ => self.state.jdiff(self.xref.as_slice(), x, None, Some(mview_mut(&mut data.rx)), AssignOp::Set),
         }
-        self.state.jdiff(self.xref.as_slice(), x, None, Some(mview_mut(&mut data.rx)), AssignOp::Set);
     }
 }

@@ -2,8 +2,8 @@
 jump of Solo-12 built by Crocoddyl's own `SimpleQuadrupedalGaitProblem` with the parameters of its
 `quadrupedal_gaits_fwddyn.py` example (each gait on a fresh builder, from the standing state),
 solved by FDDP from `[x0]*(T+1)` and the quasi-static controls. Prints one JSON line per gait:
-initial cost, iterations (Crocoddyl's count, `solver.iter`), final cost, and the median wall time
-per iteration over `--repeat` solves.
+initial cost, iterations (Crocoddyl's count, `solver.iter`), final cost, and the median and the
+smallest wall time per iteration over `--repeat` solves.
 
     python3 -m venv V && V/bin/pip install crocoddyl==3.2.1 example-robot-data pin==4.0.0
     OMP_NUM_THREADS=1 taskset -c 1 V/bin/python quadruped/benches/peer/crocoddyl_whole_body.py --repeat 20
@@ -60,6 +60,7 @@ def main():
             "gait": gait, "nodes": problem.T + 1, "initial_cost": cost0, "converged": res[0],
             "iterations": res[1], "cost": res[2], "stop": res[3],
             "median_ms_per_iteration": 1e3 * statistics.median(per_iter),
+            "min_ms_per_iteration": 1e3 * min(per_iter),
             "crocoddyl": crocoddyl.__version__, "pinocchio": pinocchio.__version__,
         }))
 
