@@ -17,8 +17,9 @@ use std::sync::Arc;
 /// contacts active at this node, with their Baumgarte gains) under `τ = S·u`,
 /// `M v̇ = τ − h + Jᵀλ`, `J v̇ + a₀ = 0` ([`contact_dynamics`]), cost rate from a
 /// [`MultibodyCosts`] whose force residuals read `λ`. Derivatives of `v̇` and `λ` from
-/// [`contact_dynamics_derivatives`], `∂/∂u = ∂/∂τ · S`. A gait switches contacts by giving each
-/// node the model of its own contact set. Terminal evaluation (Crocoddyl's `calc(x)`): kinematics
+/// [`crate::multibody::contact_derivatives_at_solution`] (reusing the factorisation of `calc`),
+/// `∂/∂u = ∂/∂τ · S`. A gait switches contacts by giving each node the model of its own contact
+/// set. Terminal evaluation (Crocoddyl's `calc(x)`): kinematics
 /// and costs at `u = 0` without dynamics, the forces read as zero.
 pub struct ContactForwardDynamics {
     base: MultibodyBase,
