@@ -2,15 +2,16 @@
 //! `DifferentialActionModelContactFwdDynamics`).
 
 use super::actuation::Actuation;
-use super::costs::{MultibodyCosts, MultibodyCostsData};
-use super::point::{MultibodyPoint, Requirements};
-use super::shared::{poison, terminal_point, MultibodyBase};
+use super::costs::MultibodyCosts;
+use super::dynamics::{check_named_residual, cost_terms, Common, MultibodyDynamics};
+use super::point::Requirements;
+use super::shared::{poison, MultibodyBase};
 use crate::integrator::{DifferentialActionModel, DifferentialData};
 use crate::multibody::{
     contact_derivatives_at_solution, contact_dynamics, ContactData, ContactDerivatives, ContactSet, Model,
     MultibodyState,
 };
-use ocp_core::{workspace, CheckOptions, CheckReport, ControlBounds, DVector, OcpError, Result, StateManifold};
+use ocp_core::{workspace, CheckOptions, CheckReport, ControlBounds, DVector, OcpError, Result};
 use std::sync::Arc;
 
 /// The accelerations `v̇` and contact forces `λ` of rigid contacts (a [`ContactSet`]: the
@@ -26,14 +27,12 @@ pub struct ContactForwardDynamics {
     contacts: ContactSet,
 }
 
-/// Workspace: the shared point, the contact solver's buffers, the costs' data, `τ`, zero control.
-struct ContactWorkspace {
-    point: MultibodyPoint,
+/// Workspace: the common part, the contact solver's buffers and `τ`.
+pub(crate) struct ContactWorkspace {
+    common: Common,
     contact: ContactData,
     derivatives: ContactDerivatives,
-    costs: MultibodyCostsData,
     tau: DVector<f64>,
-    zero_u: DVector<f64>,
 }
 
 impl ContactForwardDynamics {
@@ -82,7 +81,8 @@ impl ContactForwardDynamics {
         let mut data = self.create_data();
         let ws = workspace::<ContactWorkspace>(&mut data.workspace);
         let zero = vec![0.0; model.nv];
-        contact_dynamics(model, &mut ws.point.data, &self.contacts, &mut ws.contact, &x[..model.nq], &zero, &zero)
+        let point = &mut ws.common.point;
+        contact_dynamics(model, &mut point.data, &self.contacts, &mut ws.contact, &x[..model.nq], &zero, &zero)
             .map_err(|e| OcpError::InvalidArgument(format!("quasi-static controls: {e}")))?;
         super::shared::quasi_static(model, b.actuation, &ws.contact.jacobian, &x[..model.nq])
     }
@@ -91,49 +91,44 @@ impl ContactForwardDynamics {
     /// through this model's evaluation: columns `[r(x ⊕ h eⱼ) − r(x ⊕ −h eⱼ)] / 2h`, the step and
     /// tolerance of [`ocp_core::check`].
     pub fn check_residual(&self, name: &str, x: &[f64], u: &[f64], options: &CheckOptions) -> Result<CheckReport> {
-        let residual = self
-            .base
-            .costs
-            .residual(name)
-            .ok_or_else(|| OcpError::InvalidArgument(format!("the model has no cost named '{name}'")))?;
-        let mut data = self.create_data();
-        let mut point_at = |x: &[f64], u: &[f64], diff: bool, k: &mut dyn FnMut(&MultibodyPoint)| {
-            self.eval(&mut data, x, Some(u), false);
-            if diff {
-                self.eval(&mut data, x, Some(u), true);
-            }
-            k(&workspace::<ContactWorkspace>(&mut data.workspace).point);
-        };
-        super::check::check_residual(name, residual.as_ref(), x, u, options, &mut point_at)
+        check_named_residual(self, name, x, u, options)
     }
 
     /// `(name, unweighted value)` of every cost item after the last `calc` on `data` (a data of
     /// this model; inactive items read 0), e.g. to report a solution's cost terms.
     pub fn cost_terms<'a>(&'a self, data: &'a DifferentialData) -> impl Iterator<Item = (&'a str, f64)> + 'a {
-        let ws = data.workspace.as_ref().and_then(|w| w.downcast_ref::<ContactWorkspace>());
-        let values = ws.map(|w| w.costs.values.as_slice()).unwrap_or(&[]);
-        self.base.costs.items().zip(values).map(|((name, _, _), &v)| (name, v))
+        cost_terms(self, data)
     }
+}
 
-    fn eval(&self, data: &mut DifferentialData, x: &[f64], u: Option<&[f64]>, diff: bool) {
+impl MultibodyDynamics for ContactForwardDynamics {
+    type Workspace = ContactWorkspace;
+    fn base(&self) -> &MultibodyBase {
+        &self.base
+    }
+    fn new_workspace(&self) -> ContactWorkspace {
+        let (b, c) = (&self.base, &self.contacts);
+        ContactWorkspace {
+            common: Common::new(b, c.nc()),
+            contact: ContactData::new(&b.model, c),
+            derivatives: ContactDerivatives::new(&b.model, c),
+            tau: DVector::zeros(b.model.nv),
+        }
+    }
+    fn common(ws: &mut ContactWorkspace) -> &mut Common {
+        &mut ws.common
+    }
+    fn common_ref(ws: &ContactWorkspace) -> &Common {
+        &ws.common
+    }
+    fn eval_running(&self, data: &mut DifferentialData, x: &[f64], u: &[f64], diff: bool) {
         let b = &self.base;
         let model: &Model = &b.model;
         let ws = workspace::<ContactWorkspace>(&mut data.workspace);
         let (q, v) = x.split_at(model.nq);
-        let Some(u) = u else {
-            // Terminal: kinematics and costs at u = 0, no dynamics.
-            let zero_u = ws.zero_u.as_slice();
-            if !terminal_point(model, &mut ws.point, b.needs, (q, v), diff) {
-                poison(data, diff);
-            } else if diff {
-                b.costs.calc_diff(&mut ws.costs, &ws.point, x, zero_u, 1.0, &mut data.l);
-            } else {
-                data.cost = b.costs.calc(&mut ws.costs, &ws.point, x, zero_u);
-            }
-            return;
-        };
         b.actuation.apply(model, u, ws.tau.as_mut_slice());
-        let p = &mut ws.point;
+        let com = &mut ws.common;
+        let p = &mut com.point;
         let (c, tau) = (&self.contacts, ws.tau.as_slice());
         let ok = if diff {
             // `calc` left the solution at this point in `ws.contact` (calc_diff follows calc).
@@ -162,55 +157,10 @@ impl ContactForwardDynamics {
             p.force_dx.view_mut((0, nv), (nc, nv)).copy_from(&d.df_dv);
             p.force_du.copy_from(&d.df_dtau.columns(o, nu));
             p.complete_calc_diff(model, needs);
-            b.costs.calc_diff(&mut ws.costs, p, x, u, 1.0, &mut data.l);
+            b.costs.calc_diff(&mut com.costs, p, x, u, 1.0, &mut data.l);
         } else {
             p.complete_calc(model, needs, v);
-            data.cost = b.costs.calc(&mut ws.costs, p, x, u);
+            data.cost = b.costs.calc(&mut com.costs, p, x, u);
         }
-    }
-}
-
-impl DifferentialActionModel for ContactForwardDynamics {
-    fn nq(&self) -> usize {
-        self.base.model.nq
-    }
-    fn nv(&self) -> usize {
-        self.base.model.nv
-    }
-    fn nu(&self) -> usize {
-        self.base.nu
-    }
-    fn name(&self) -> &str {
-        &self.base.name
-    }
-    fn state(&self) -> Option<&Arc<dyn StateManifold>> {
-        Some(&self.base.state)
-    }
-    fn control_bounds(&self) -> Option<&ControlBounds> {
-        self.base.bounds.as_ref()
-    }
-    fn create_data(&self) -> DifferentialData {
-        let (b, c) = (&self.base, &self.contacts);
-        let ws = ContactWorkspace {
-            point: MultibodyPoint::new(&b.model, c.nc(), b.nu),
-            contact: ContactData::new(&b.model, c),
-            derivatives: ContactDerivatives::new(&b.model, c),
-            costs: b.costs.create_data(),
-            tau: DVector::zeros(b.model.nv),
-            zero_u: DVector::zeros(b.nu),
-        };
-        DifferentialData::new(b.model.nv, b.nu).with_workspace(ws)
-    }
-    fn calc(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
-        self.eval(data, x, Some(u), false);
-    }
-    fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
-        self.eval(data, x, Some(u), true);
-    }
-    fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
-        self.eval(data, x, None, false);
-    }
-    fn calc_diff_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
-        self.eval(data, x, None, true);
     }
 }

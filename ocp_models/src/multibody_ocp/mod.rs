@@ -17,6 +17,7 @@
 //! | contact forward dynamics | `contact_forward.rs` | [`ContactForwardDynamics`] |
 //! | impulse dynamics | `impulse.rs` | [`ImpulseDynamics`] |
 //! | the shared fields of the models | `shared.rs` | (internal) |
+//! | the differential-model plumbing the free and contact models share | `dynamics.rs` | (internal) |
 //! | finite-difference check of a residual through its model | `check.rs` | `check_residual` methods of the models |
 //!
 //! Every model keeps Crocoddyl's conventions: tangent `(δq, δv)` with Pinocchio's `q ⊕ δq`,
@@ -30,6 +31,7 @@ mod com;
 mod contact_force;
 mod contact_forward;
 mod costs;
+mod dynamics;
 mod frame;
 mod free_forward;
 mod impulse;
