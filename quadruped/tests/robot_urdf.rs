@@ -74,7 +74,7 @@ fn built_in_description_matches_reference_urdf() {
     }
     assert!(reference.frame_id("root_joint").is_ok());
     // The URDF lists placeholder limits (±10 rad, 1000 rad/s, 1000 N·m); the built-in model uses the
-    // actuator figure.
+    // actuator figure and ODRI's position limits (tests/sim_joint_limits.rs).
     for b in &reference.bodies[1..] {
         let l = b.limits;
         assert_eq!((l.lower, l.upper, l.velocity, l.effort), (-10.0, 10.0, 1000.0, 1000.0), "{} limits", b.joint_name);

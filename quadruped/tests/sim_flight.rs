@@ -82,7 +82,10 @@ fn tumbling(substeps: usize) -> (f64, f64, f64, f64) {
     for (j, x) in v.iter_mut().skip(6).enumerate() {
         *x = 2.0 * ((j as f64) * 0.7).cos();
     }
-    let mut sim = BuiltinSimulator::solo12(SimConfig { substeps, ..SimConfig::default() }).unwrap();
+    // The joints sweep up to ~10 rad/s for 0.5 s, past Solo-12's position limits: this measures the
+    // integrator on free joints, so the limits (inelastic stops, tested in sim_joint_limits.rs) are off.
+    let config = SimConfig { substeps, joint_limits: false, ..SimConfig::default() };
+    let mut sim = BuiltinSimulator::solo12(config).unwrap();
     sim.reset(&q, &v).unwrap();
     let mut data = Data::new(sim.model());
     let m = sim.model().total_mass();

@@ -19,8 +19,25 @@ pub const JOINT_SUFFIXES: [&str; 3] = ["HAA", "HFE", "KFE"];
 pub const FOOT_FRAMES: [&str; 4] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
 /// Radius of the foot sphere (m), from the bounding box of `solo_foot.stl`.
 pub const FOOT_RADIUS: f64 = 0.016;
-/// Actuator torque limit of Solo-12 (N·m).
+/// Torque constant of the Solo-12 motors (N·m/A), `motor_torque_constant` of ODRI's
+/// `robot_properties_solo` and `motor_constants` of `odri_control_interface`'s Solo-12 configuration.
+pub const MOTOR_TORQUE_CONSTANT: f64 = 0.025;
+/// Gear ratio of the Solo-12 actuator modules (ODRI: `motor_gear_ration`, `gear_ratios`).
+pub const GEAR_RATIO: f64 = 9.0;
+/// Peak motor current (A) behind [`EFFORT_LIMIT`] (`MaxCurrent = 12` in `robot_properties_solo`).
+pub const MAX_CURRENT: f64 = 12.0;
+/// Actuator torque limit of Solo-12 (N·m): [`MOTOR_TORQUE_CONSTANT`] · [`GEAR_RATIO`] · [`MAX_CURRENT`].
 pub const EFFORT_LIMIT: f64 = 2.7;
+/// Rotor inertia of one Solo-12 motor (kg·m²), `motor_inertia` of `robot_properties_solo`.
+pub const ROTOR_INERTIA: f64 = 4.5e-6;
+/// Armature of each joint (kg·m²): the rotor inertia reflected through the gear, [`ROTOR_INERTIA`] ·
+/// [`GEAR_RATIO`]² = 3.645e-4. It adds to the joint's diagonal of the mass matrix in a simulator that
+/// models it ([`crate::sim::SimConfig::armature`]).
+pub const ARMATURE: f64 = ROTOR_INERTIA * GEAR_RATIO * GEAR_RATIO;
+/// Joint position limits `[lower, upper]` (rad) of `[HAA, HFE, KFE]`, the same for every leg: the
+/// security limits of `odri_control_interface`'s Solo-12 configuration (the URDF lists ±10 rad
+/// placeholders).
+pub const JOINT_POSITION_LIMITS: [[f64; 2]; 3] = [[-0.9, 0.9], [-1.45, 1.45], [-2.8, 2.8]];
 /// Thigh length, HFE → KFE along −z (m).
 pub const THIGH_LENGTH: f64 = 0.16;
 /// Shank length, KFE → foot along −z (m).
@@ -86,6 +103,12 @@ fn link(li: &LinkInertia, sx_com: f64, sy: f64) -> Result<SpatialInertia> {
     SpatialInertia::new(li.mass, com, Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz))
 }
 
+/// Limits of the `k`-th joint of a leg (0 HAA, 1 HFE, 2 KFE).
+fn joint_limits(k: usize) -> JointLimits {
+    let [lower, upper] = JOINT_POSITION_LIMITS[k];
+    JointLimits { lower, upper, effort: EFFORT_LIMIT, ..JointLimits::UNBOUNDED }
+}
+
 fn vec_sy(v: [f64; 3], sy: f64) -> Vector3<f64> {
     Vector3::new(v[0], v[1] * sy, v[2])
 }
@@ -116,7 +139,7 @@ fn build() -> Result<Model> {
             placement: Se3::from_translation(haa),
             joint: JointType::Revolute { axis: Vector3::x() },
             inertia: link(&SHOULDER, sx, sy)?,
-            limits: JointLimits::effort(EFFORT_LIMIT),
+            limits: joint_limits(0),
         })?;
         b.add_joint(JointSpec {
             joint_name: &format!("{name}_HFE"),
@@ -125,7 +148,7 @@ fn build() -> Result<Model> {
             placement: Se3::from_translation(vec_sy(HFE_ORIGIN, sy)),
             joint: JointType::Revolute { axis: Vector3::y() },
             inertia: upper_in,
-            limits: JointLimits::effort(EFFORT_LIMIT),
+            limits: joint_limits(1),
         })?;
         b.add_joint(JointSpec {
             joint_name: &format!("{name}_KFE"),
@@ -134,7 +157,7 @@ fn build() -> Result<Model> {
             placement: Se3::from_translation(vec_sy(KFE_ORIGIN, sy)),
             joint: JointType::Revolute { axis: Vector3::y() },
             inertia: link(&LOWER_LEG, 1.0, sy)?,
-            limits: JointLimits::effort(EFFORT_LIMIT),
+            limits: joint_limits(2),
         })?;
         b.add_fixed_link(
             FOOT_FRAMES[leg],

@@ -24,12 +24,20 @@
 //! The contact point of a foot is the lowest material point of its sphere, `p_c = p_foot − r·ẑ`, so a
 //! sticking foot rolls without slipping. Only the feet collide with the ground.
 //!
+//! Armature ([`SimConfig::armature`]) adds to the joints' diagonal of `M̃`. Joint position limits
+//! ([`SimConfig::joint_limits`]) are unilateral velocity constraints of the same kind as the contact
+//! normals: a joint whose midpoint distance `φ` to a limit, less `h·|q̇_k|`, is below [`LIMIT_MARGIN`]
+//! gets a row
+//! `±e_k` (Jacobian of `q_k − lower` or `upper − q_k`) with allowed velocity `b = −2φ/h` (or
+//! `−2κφ/h` when past the limit), solved together with the contacts by
+//! [`super::contact::solve_pgs_with_limits`]; the stop is inelastic, like an impact.
+//!
 //! No heap allocation happens after [`BuiltinSimulator::new`].
 
 use nalgebra::{DMatrix, Vector3};
 
 use super::config::SimConfig;
-use super::contact::solve_pgs;
+use super::contact::solve_pgs_with_limits;
 use super::error::SimError;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
 use crate::robot::nonlinear_effects_same_q;
@@ -41,6 +49,9 @@ use ocp_core::cholesky::{factor_in_place, solve_in_place, solve_lower_in_place, 
 use ocp_core::simd::Plain;
 
 const MAX_WRENCHES: usize = 8;
+/// A joint limit enters the constraint problem when the joint's distance to it, less what the joint
+/// covers in one step at its current speed, is below this (rad).
+pub const LIMIT_MARGIN: f64 = 0.02;
 
 /// Built-in simulator for a floating-base [`Model`] with spherical feet (see the module docs).
 #[derive(Clone, Debug)]
@@ -73,6 +84,9 @@ pub struct BuiltinSimulator {
     bias: Vec<f64>,
     active: Vec<usize>,
     warm: Vec<[f64; 3]>,
+    /// Joint index of each active joint-limit row.
+    limit_rows: Vec<usize>,
+    warm_limits: Vec<f64>,
     impulse_sum: Vec<Vector3<f64>>,
     contacts: Vec<ContactState>,
     wrenches: [Option<BaseWrench>; MAX_WRENCHES],
@@ -90,6 +104,8 @@ impl BuiltinSimulator {
         config.validate(max_effort)?;
         let feet: Vec<usize> = feet.iter().map(|f| model.frame_id(f)).collect::<Result<_, _>>()?;
         let (nq, nv, nj, nc) = (model.nq, model.nv, model.n_joints(), feet.len());
+        // Constraint rows: three per foot, at most one limit per joint.
+        let nr = 3 * nc + nj;
         let data = Data::new(&model);
         let mut q = vec![0.0; nq];
         q[6] = 1.0;
@@ -118,17 +134,19 @@ impl BuiltinSimulator {
             m_tilde: DMatrix::zeros(nv, nv),
             jac6: DMatrix::zeros(6, nv),
             jpoint: DMatrix::zeros(3, nv),
-            jc: DMatrix::zeros(3 * nc, nv),
-            y: DMatrix::zeros(nv, 3 * nc),
-            g: DMatrix::zeros(3 * nc, 3 * nc),
+            jc: DMatrix::zeros(nr, nv),
+            y: DMatrix::zeros(nv, nr),
+            g: DMatrix::zeros(nr, nr),
             col: vec![0.0; nv],
             tmp: vec![0.0; nv],
-            w: vec![0.0; 3 * nc],
-            u: vec![0.0; 3 * nc],
-            lambda: vec![0.0; 3 * nc],
-            bias: vec![0.0; nc],
+            w: vec![0.0; nr],
+            u: vec![0.0; nr],
+            lambda: vec![0.0; nr],
+            bias: vec![0.0; nc + nj],
             active: Vec::with_capacity(nc),
             warm: vec![[0.0; 3]; nc],
+            limit_rows: Vec::with_capacity(nj),
+            warm_limits: vec![0.0; nj],
             impulse_sum: vec![Vector3::zeros(); nc],
             contacts,
             wrenches: [None; MAX_WRENCHES],
@@ -215,8 +233,9 @@ impl BuiltinSimulator {
         // M̃ = M + h B and its Cholesky factor.
         self.m_tilde.copy_from(&self.data.mass_matrix);
         let b = self.config.joint_damping;
+        let armature = self.config.armature;
         for k in 6..nv {
-            self.m_tilde[(k, k)] += h * b;
+            self.m_tilde[(k, k)] += h * b + armature;
         }
         factor_in_place::<Plain>(self.m_tilde.as_mut_slice(), nv).map_err(MultibodyError::from)?;
         // Contacts.
@@ -246,8 +265,9 @@ impl BuiltinSimulator {
             self.active.push(c);
         }
         let na = self.active.len();
-        if na > 0 {
-            let n = 3 * na;
+        let nl = self.limit_constraints(na, h);
+        let n = 3 * na + nl;
+        if n > 0 {
             for j in 0..n {
                 for k in 0..nv {
                     self.col[k] = self.jc[(j, k)];
@@ -263,8 +283,8 @@ impl BuiltinSimulator {
         for k in 0..nv {
             self.v_mid[k] = self.v[k] + 0.5 * h * self.col[k];
         }
-        if na > 0 {
-            self.impulse_velocity(3 * na);
+        if n > 0 {
+            self.impulse_velocity(n);
             for k in 0..nv {
                 self.v_mid[k] += 0.5 * self.tmp[k];
             }
@@ -275,8 +295,7 @@ impl BuiltinSimulator {
         for k in 0..nv {
             self.v[k] += h * self.col[k];
         }
-        if na > 0 {
-            let n = 3 * na;
+        if n > 0 {
             let z = self.y.as_slice();
             for i in 0..n {
                 let mut s = 0.0;
@@ -292,8 +311,9 @@ impl BuiltinSimulator {
                     self.g[(j, i)] = s;
                 }
             }
-            let rep = solve_pgs(
+            let rep = solve_pgs_with_limits(
                 na,
+                nl,
                 &self.g,
                 &self.w,
                 &self.bias,
@@ -315,10 +335,42 @@ impl BuiltinSimulator {
                 self.contacts[c].active = l[2] > 0.0;
                 self.contacts[c].contact_velocity = Vector3::new(self.u[3 * a], self.u[3 * a + 1], self.u[3 * a + 2]);
             }
+            for (l, &joint) in self.limit_rows.iter().enumerate() {
+                self.warm_limits[joint] = self.lambda[3 * na + l];
+            }
         }
         integrate(&self.model, &self.q_mid, &self.v, 0.5 * h, &mut self.q)?;
         self.time += h;
         Ok(())
+    }
+
+    /// Appends the rows of the joint limits within [`LIMIT_MARGIN`] of `q_mid` after the `na` contact
+    /// rows (Jacobian, warm start, allowed velocity); returns their number.
+    fn limit_constraints(&mut self, na: usize, h: f64) -> usize {
+        self.limit_rows.clear();
+        if !self.config.joint_limits {
+            return 0;
+        }
+        let kappa = self.config.contact.penetration_recovery;
+        for (joint, body) in self.model.bodies.iter().skip(1).enumerate() {
+            let qk = self.q_mid[body.idx_q];
+            let (lo, up) = (qk - body.limits.lower, body.limits.upper - qk);
+            let (gap, sign) = if lo <= up { (lo, 1.0) } else { (up, -1.0) };
+            // Within reach of this step at the current speed, or within the margin.
+            if !(gap - h * self.v[body.idx_v].abs() < LIMIT_MARGIN) {
+                self.warm_limits[joint] = 0.0;
+                continue;
+            }
+            let row = 3 * na + self.limit_rows.len();
+            for k in 0..self.model.nv {
+                self.jc[(row, k)] = 0.0;
+            }
+            self.jc[(row, body.idx_v)] = sign;
+            self.lambda[row] = self.warm_limits[joint];
+            self.bias[na + self.limit_rows.len()] = if gap >= 0.0 { -2.0 * gap / h } else { -2.0 * kappa * gap / h };
+            self.limit_rows.push(joint);
+        }
+        self.limit_rows.len()
     }
 
     fn check_fall(&mut self) -> Result<(), SimError> {
@@ -368,6 +420,7 @@ impl Simulator for BuiltinSimulator {
         self.wrenches = [None; MAX_WRENCHES];
         self.tau_applied.iter_mut().for_each(|x| *x = 0.0);
         self.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
+        self.warm_limits.iter_mut().for_each(|w| *w = 0.0);
         crate::robot::forward_kinematics(&self.model, &mut self.data, &self.q)?;
         for (c, &frame) in self.feet.iter().enumerate() {
             let p = self.data.o_m_f[frame].translation;

@@ -66,6 +66,13 @@ pub struct SimConfig {
     pub torque_limit: f64,
     /// Viscous joint damping `b` (N·m·s/rad), applied implicitly (`τ = −b q̇`). Default 0.
     pub joint_damping: f64,
+    /// Armature (reflected rotor inertia, kg·m²) added to every actuated joint's diagonal of the mass
+    /// matrix. Default 0, as in the reference PyBullet simulations; Solo-12's figure is
+    /// [`crate::robot::solo12::ARMATURE`].
+    pub armature: f64,
+    /// Whether the joints stop at the model's position limits (inelastic unilateral constraints
+    /// solved with the contacts). Default true.
+    pub joint_limits: bool,
     /// Contact model.
     pub contact: ContactParams,
     /// Fall detection.
@@ -79,6 +86,8 @@ impl Default for SimConfig {
             substeps: 1,
             torque_limit: 2.5,
             joint_damping: 0.0,
+            armature: 0.0,
+            joint_limits: true,
             contact: ContactParams::default(),
             fall: FallCriteria::default(),
         }
@@ -111,6 +120,9 @@ impl SimConfig {
         }
         if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
             return Err(SimError::InvalidParameter("joint_damping must be finite and >= 0".into()));
+        }
+        if !(self.armature.is_finite() && self.armature >= 0.0) {
+            return Err(SimError::InvalidParameter("armature must be finite and >= 0".into()));
         }
         if !(self.contact.friction.is_finite() && self.contact.friction >= 0.0) {
             return Err(SimError::InvalidParameter("friction must be finite and >= 0".into()));

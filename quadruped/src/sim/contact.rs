@@ -11,6 +11,10 @@
 //! `λ_t ← λ_t − G_tt⁻¹ u_t`, accepted if inside the cone (sticking), otherwise a scalar step
 //! `λ_t − u_t/ρ(G_tt)` projected radially on the disc (its fixed point is maximal dissipation).
 //! `u` is updated incrementally after every change.
+//!
+//! [`solve_pgs_with_limits`] appends `n_l` scalar unilateral rows after the contacts (joint position
+//! limits: `0 ≤ λ ⊥ u − b ≥ 0`, no friction), visited after the contacts in each sweep; with `n_l = 0`
+//! it performs exactly the operations of [`solve_pgs`].
 
 use nalgebra::DMatrix;
 
@@ -38,7 +42,28 @@ pub fn solve_pgs(
     max_iterations: usize,
     tolerance: f64,
 ) -> PgsReport {
-    let n = 3 * nc;
+    solve_pgs_with_limits(nc, 0, g, w, bias_n, mu, lambda, u, max_iterations, tolerance)
+}
+
+/// [`solve_pgs`] with `nl` frictionless unilateral rows after the `nc` contacts: rows `3nc..3nc+nl`
+/// of `g`, `w`, `lambda` and `u`, with allowed velocities `bias_n[nc..nc+nl]`.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_pgs_with_limits(
+    nc: usize,
+    nl: usize,
+    g: &DMatrix<f64>,
+    w: &[f64],
+    bias_n: &[f64],
+    mu: f64,
+    lambda: &mut [f64],
+    u: &mut [f64],
+    max_iterations: usize,
+    tolerance: f64,
+) -> PgsReport {
+    let n = 3 * nc + nl;
+    for l in 0..nl {
+        lambda[3 * nc + l] = lambda[3 * nc + l].max(0.0);
+    }
     // Clamp the warm start into the cone, then u = w + Gλ.
     for c in 0..nc {
         let r = 3 * c;
@@ -107,6 +132,18 @@ pub fn solve_pgs(
             apply(u, r, dx);
             apply(u, r + 1, dy);
             change = change.max(dx.abs()).max(dy.abs());
+        }
+        for l in 0..nl {
+            let r = 3 * nc + l;
+            let grr = g[(r, r)];
+            if grr <= 0.0 {
+                continue;
+            }
+            let ln = (lambda[r] - (u[r] - bias_n[nc + l]) / grr).max(0.0);
+            let d = ln - lambda[r];
+            lambda[r] = ln;
+            apply(u, r, d);
+            change = change.max(d.abs());
         }
         report = PgsReport { iterations: it + 1, last_change: change };
         if change <= tolerance {

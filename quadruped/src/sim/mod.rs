@@ -18,7 +18,7 @@ mod error;
 
 pub use builtin::BuiltinSimulator;
 pub use config::{ContactParams, FallCriteria, SimConfig};
-pub use contact::{solve_pgs, PgsReport};
+pub use contact::{solve_pgs, solve_pgs_with_limits, PgsReport};
 pub use error::SimError;
 
 use nalgebra::Vector3;
