@@ -2,8 +2,8 @@
 //!
 //! [`Simulator`] is the backend-neutral interface used by controllers and experiments (reset, step with
 //! joint torques at the control period, external base wrenches over time windows, state, contact forces,
-//! fall detection). [`BuiltinSimulator`] is the embedded default, built on [`crate::robot`]; another
-//! backend (e.g. MuJoCo) can implement the same trait.
+//! fall detection). [`BuiltinSimulator`] is the embedded default, built on [`crate::robot`];
+//! `MujocoSimulator` (feature `mujoco`) steps the same robot, written as MJCF by [`mjcf()`], in MuJoCo.
 //!
 //! States use the [`crate::robot`] conventions: `q = [p, quat (x,y,z,w), joints]`,
 //! `v = [v_B, ω_B (base frame), q̇]`.
@@ -15,11 +15,17 @@ mod builtin;
 mod config;
 mod contact;
 mod error;
+pub mod mjcf;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 
 pub use builtin::BuiltinSimulator;
 pub use config::{ContactParams, FallCriteria, SimConfig};
 pub use contact::{solve_pgs, solve_pgs_with_limits, PgsReport};
 pub use error::SimError;
+pub use mjcf::{mjcf, Cone, Integrator, MujocoParams};
+#[cfg(feature = "mujoco")]
+pub use mujoco::MujocoSimulator;
 
 use nalgebra::Vector3;
 
