@@ -5,6 +5,7 @@ use quadruped::cli::args::{
     Real, Whole, GRID, LINEAR_VELOCITY, PUSH_DURATION, PUSH_FORCE, TRIALS, WALK_DURATION, YAW_RATE,
 };
 use quadruped::mpc::OcpKind;
+use quadruped::sim::SimKind;
 use quadruped::study::bench_ocp;
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
@@ -96,6 +97,23 @@ enum PlaneArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum SimArg {
+    /// The built-in simulator (the default; needs nothing else).
+    Builtin,
+    /// MuJoCo 3.17.0 (a build with `--features mujoco`, after `eval "$(scripts/mujoco_setup.sh)"`).
+    Mujoco,
+}
+
+impl SimArg {
+    fn kind(self) -> SimKind {
+        match self {
+            SimArg::Builtin => SimKind::Builtin,
+            SimArg::Mujoco => SimKind::Mujoco,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum PushOcp {
     Footstep,
     DtOptim,
@@ -104,12 +122,15 @@ enum PushOcp {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Walk in the built-in simulator (closed loop: gait, footsteps, MPC, WBC); prints a summary,
-    /// writes a CSV log, summary.json and four plots to --out.
+    /// Walk in the built-in simulator or MuJoCo (closed loop: gait, footsteps, MPC, WBC); prints a
+    /// summary, writes a CSV log, summary.json and four plots to --out.
     Walk {
         /// Which OCP the MPC solves.
         #[arg(long, value_enum, default_value = "footstep")]
         ocp: OneOcp,
+        /// Which simulator.
+        #[arg(long, value_enum, default_value = "builtin")]
+        sim: SimArg,
         #[arg(long, default_value_t = 0.3, allow_negative_numbers = true, value_parser = Real(LINEAR_VELOCITY),
               help = LINEAR_VELOCITY.help("Forward velocity command"))]
         vx: f64,
@@ -167,6 +188,9 @@ enum Command {
         /// Which OCP.
         #[arg(long, value_enum, default_value = "all")]
         ocp: OcpArg,
+        /// Which simulator.
+        #[arg(long, value_enum, default_value = "builtin")]
+        sim: SimArg,
         #[arg(long, default_value_t = 29, allow_negative_numbers = true, value_parser = Whole(GRID),
               help = GRID.help("Points per axis (the original: 29)"))]
         grid: u64,
@@ -187,6 +211,9 @@ enum Command {
         /// Which controller.
         #[arg(long, value_enum, default_value = "all")]
         ocp: PushOcp,
+        /// Which simulator.
+        #[arg(long, value_enum, default_value = "builtin")]
+        sim: SimArg,
         #[arg(long, default_value_t = -165.0, allow_negative_numbers = true, value_parser = Real(PUSH_FORCE),
               help = PUSH_FORCE.help("Lateral force on the base, base frame"))]
         force: f64,
@@ -209,6 +236,9 @@ enum Command {
         /// Coarse version (3×3 grids, few trials): a smoke test.
         #[arg(long)]
         quick: bool,
+        /// The simulator of the closed-loop runs (regions, pushes).
+        #[arg(long, value_enum, default_value = "builtin")]
+        sim: SimArg,
     },
 }
 
@@ -218,22 +248,24 @@ fn run(cli: Cli) -> Res {
     // progress bars only where someone watches: never on a pipe, a file or in the tests
     let progress = std::io::stderr().is_terminal();
     match cli.command {
-        Command::Walk { ocp, vx, vy, wz, gait, duration, out, json } => {
-            run_walk(ocp, [vx, vy, wz], gait, duration, out, json, progress)
+        Command::Walk { ocp, sim, vx, vy, wz, gait, duration, out, json } => {
+            run_walk(ocp, sim.kind(), [vx, vy, wz], gait, duration, out, json, progress)
         }
         Command::Bench { ocp, trials, json } => run_bench(ocp, trials, json),
         Command::QpCompare { vx, json } => run_qp_compare(vx, json),
         Command::Region { action: Some(RegionAction::Merge { parts, out, json }), .. } => {
             run_region_merge(&parts, out, json)
         }
-        Command::Region { action: None, plane, ocp, grid, out, json, shard } => {
-            run_region(plane, ocp, grid, out, json, shard.as_deref(), progress)
+        Command::Region { action: None, plane, ocp, sim, grid, out, json, shard } => {
+            run_region(plane, ocp, sim.kind(), grid, out, json, shard.as_deref(), progress)
         }
-        Command::Perturb { ocp, force, duration, out, json } => run_perturb(ocp, force, duration, out, json, progress),
-        Command::Study { out, quick } => {
+        Command::Perturb { ocp, sim, force, duration, out, json } => {
+            run_perturb(ocp, sim.kind(), force, duration, out, json, progress)
+        }
+        Command::Study { out, quick, sim } => {
             use quadruped::cli::study::{study, StudyOptions};
             // the study prints its stages on stderr in any case: a 20-minute run logs where it is
-            study(&StudyOptions { out: out.clone(), quick }, true)?;
+            study(&StudyOptions { out: out.clone(), quick, sim: sim.kind() }, true)?;
             say!("report: {}/report.md", out.display());
             Ok(())
         }
@@ -242,6 +274,7 @@ fn run(cli: Cli) -> Res {
 
 fn run_walk(
     ocp: OneOcp,
+    sim: SimKind,
     [vx, vy, wz]: [f64; 3],
     gait: GaitArg,
     duration: f64,
@@ -263,18 +296,19 @@ fn run_walk(
         GaitArg::Pace => GaitPreset::Pace,
         GaitArg::Bound => GaitPreset::Bound,
     };
-    let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone() };
+    let opts = WalkOptions { ocp, gait, command: [vx, vy, wz], duration, out: out.clone(), sim };
     let s = walk(&opts, progress)?;
     if json {
         say!("{}", serde_json::to_string(&s)?);
     } else {
         say!(
-            "{} OCP, {} at ({:.2}, {:.2}, {:.2}): {} {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms mean; wall {:.1} s",
+            "{} OCP, {} at ({:.2}, {:.2}, {:.2}) in {}: {} {:.2} s; {}; MPC {:.3} ms mean, {:.3} ms max; WBC {:.4} ms mean; wall {:.1} s",
             s.ocp,
             s.gait,
             s.command[0],
             s.command[1],
             s.command[2],
+            s.sim,
             if s.fell { "FELL after" } else { "did not fall in" },
             s.duration_s,
             if s.vel_err_mean.is_finite() {
@@ -355,6 +389,7 @@ fn run_qp_compare(vx: f64, json: bool) -> Res {
 fn run_region(
     plane: PlaneArg,
     ocp: OcpArg,
+    sim: SimKind,
     grid: u64,
     out: PathBuf,
     json: bool,
@@ -368,7 +403,7 @@ fn run_region(
         PlaneArg::VxWz => vec![Plane::VxWz],
         PlaneArg::Both => Plane::ALL.to_vec(),
     };
-    let settings = RegionSettings { grid: grid as usize, ..RegionSettings::default() };
+    let settings = RegionSettings { grid: grid as usize, simulator: sim, ..RegionSettings::default() };
     let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
     if let Some(shard) = shard {
         let file = region_shard(&opts, Shard::parse(shard)?, progress)?;
@@ -408,7 +443,7 @@ fn run_region_merge(parts: &[PathBuf], out: PathBuf, json: bool) -> Res {
     Ok(())
 }
 
-fn run_perturb(ocp: PushOcp, force: f64, duration: f64, out: PathBuf, json: bool, progress: bool) -> Res {
+fn run_perturb(ocp: PushOcp, sim: SimKind, force: f64, duration: f64, out: PathBuf, json: bool, progress: bool) -> Res {
     use quadruped::cli::perturb::perturb_all;
     use quadruped::study::PerturbSettings;
     let ocps = match ocp {
@@ -416,7 +451,7 @@ fn run_perturb(ocp: PushOcp, force: f64, duration: f64, out: PathBuf, json: bool
         PushOcp::DtOptim => vec![OcpKind::DtOptim],
         PushOcp::All => vec![OcpKind::Footstep, OcpKind::DtOptim],
     };
-    let settings = PerturbSettings { force, duration, ..PerturbSettings::default() };
+    let settings = PerturbSettings { force, duration, simulator: sim, ..PerturbSettings::default() };
     let spinner = spinner(progress, "perturb: the push and the bisection of the largest push survived");
     let runs = perturb_all(&ocps, &settings, &out)?;
     spinner.finish_and_clear();

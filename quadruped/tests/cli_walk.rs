@@ -4,6 +4,7 @@ use quadruped::cli::output::write_atomic;
 use quadruped::cli::walk::{walk, WalkOptions};
 use quadruped::closed_loop::GaitPreset;
 use quadruped::mpc::OcpKind;
+use quadruped::sim::SimKind;
 
 #[test]
 fn walk_writes_a_csv_log_and_a_summary() {
@@ -14,6 +15,7 @@ fn walk_writes_a_csv_log_and_a_summary() {
         command: [0.3, 0.0, 0.0],
         duration: 1.5,
         out: out.clone(),
+        sim: SimKind::Builtin,
     };
     let s = walk(&opts, false).unwrap();
     assert!(!s.fell);
@@ -26,6 +28,7 @@ fn walk_writes_a_csv_log_and_a_summary() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in [
         "ocp",
+        "sim",
         "gait",
         "command",
         "duration_s",
@@ -55,6 +58,7 @@ fn walk_rejects_bad_options_before_writing_anything() {
         command: [0.3, 0.0, 0.0],
         duration: -1.0,
         out: out.clone(),
+        sim: SimKind::Builtin,
     };
     assert!(walk(&opts, false).unwrap_err().to_string().contains("--duration must be positive"));
     opts.duration = 1.0;

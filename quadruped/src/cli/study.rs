@@ -6,6 +6,7 @@ use super::output::{check, Outputs};
 use super::perturb::{perturb_all, PERTURB_FILES};
 use super::region::{region, region_files, RegionOptions};
 use crate::mpc::OcpKind;
+use crate::sim::{SimKind, MUJOCO_MISSING};
 use crate::study::bench_ocp;
 use crate::study::{render_report, PerturbSettings, Plane, RegionSettings, StudyResults};
 use std::path::PathBuf;
@@ -17,6 +18,8 @@ pub struct StudyOptions {
     pub out: PathBuf,
     /// The coarse version: 3×3 grids, 1 s steady windows, 200 bench trials, 2 bisection steps.
     pub quick: bool,
+    /// The simulator of the closed-loop runs (regions and pushes).
+    pub sim: SimKind,
 }
 
 /// Runs everything and writes `report.md` (atomically, last, so an interrupted study leaves the
@@ -26,6 +29,9 @@ pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dy
     let mut names = vec!["report.md"];
     names.extend(regions.iter().map(String::as_str));
     names.extend(PERTURB_FILES);
+    if !opts.sim.available() {
+        return Err(MUJOCO_MISSING.into());
+    }
     check(&opts.out, &names)?;
     let ocps = OcpKind::ALL.to_vec();
     let trials = if opts.quick { 200 } else { 5000 };
@@ -40,6 +46,7 @@ pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dy
     let qp = crate::baseline::compare_with_ddp(0.3)?;
     let mut settings = RegionSettings::default();
     let mut perturb = PerturbSettings::default();
+    (settings.simulator, perturb.simulator) = (opts.sim, opts.sim);
     if opts.quick {
         settings.grid = 3;
         settings.steady = 1.0;

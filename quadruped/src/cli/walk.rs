@@ -7,6 +7,7 @@ use super::plots::{write_plots, WalkTrace};
 use crate::closed_loop::{base_motion, run_observed, GaitPreset, LoopMetrics, LoopSample};
 use crate::mpc::OcpKind;
 use crate::planning::BaseVelocity;
+use crate::sim::{SimKind, MUJOCO_MISSING};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -25,6 +26,8 @@ pub struct WalkOptions {
     pub duration: f64,
     /// Output folder (created if missing).
     pub out: PathBuf,
+    /// The simulator.
+    pub sim: SimKind,
 }
 
 /// The summary (also the `--json` output).
@@ -32,6 +35,8 @@ pub struct WalkOptions {
 pub struct WalkSummary {
     /// OCP name.
     pub ocp: &'static str,
+    /// Simulator name (`builtin` or `mujoco`).
+    pub sim: &'static str,
     /// Gait name.
     pub gait: &'static str,
     /// Command `(vx, vy, ωz)`.
@@ -132,9 +137,13 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     for ((option, b), v) in bounds.into_iter().zip(opts.command) {
         b.check(option, v, &v.to_string())?;
     }
+    if !opts.sim.available() {
+        return Err(MUJOCO_MISSING.into());
+    }
     let mut out = Outputs::prepare(&opts.out, &WALK_FILES)?;
     let command = BaseVelocity::new(opts.command[0], opts.command[1], opts.command[2]);
-    let config = opts.gait.config(opts.ocp, command, opts.duration)?;
+    let mut config = opts.gait.config(opts.ocp, command, opts.duration)?;
+    config.simulator = opts.sim;
     let bar = progress_bar(progress, opts.duration);
     let mut csv = csv_header();
     let mut trace = WalkTrace::default();
@@ -162,6 +171,7 @@ pub fn walk(opts: &WalkOptions, progress: bool) -> Result<WalkSummary, Box<dyn s
     bar.finish_and_clear();
     let summary = WalkSummary {
         ocp: opts.ocp.name(),
+        sim: opts.sim.name(),
         gait: opts.gait.name(),
         command: opts.command,
         duration_s: metrics.time,

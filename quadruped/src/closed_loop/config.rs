@@ -3,7 +3,7 @@
 use super::error::LoopError;
 use crate::mpc::{MpcSettings, OcpKind};
 use crate::planning::{BaseVelocity, FootstepParams, Gait, RampParams, VelocityCommand};
-use crate::sim::BaseWrench;
+use crate::sim::{BaseWrench, SimKind};
 use crate::wbc::{SwingParams, WbcSettings};
 
 /// One run's settings.
@@ -32,6 +32,8 @@ pub struct LoopConfig {
     pub swing: SwingParams,
     /// The whole-body controller's gains and weights.
     pub wbc: WbcSettings,
+    /// The simulator of [`super::run`] and [`super::run_observed`]. Default: the built-in one.
+    pub simulator: SimKind,
 }
 
 /// Default [`LoopConfig::timing_gain`]: a time constant of about three MPC cycles (60 ms). The Δt
@@ -57,6 +59,7 @@ impl LoopConfig {
             footsteps: FootstepParams::default(),
             swing: SwingParams::default(),
             wbc: WbcSettings::default(),
+            simulator: SimKind::Builtin,
         }
     }
 

@@ -6,7 +6,7 @@ use super::controller::{LocomotionController, Measurement};
 use super::error::{ControlError, LoopError};
 use super::metrics::{LoopMetrics, MetricsAccumulator};
 use crate::robot::solo12::q0_standing;
-use crate::sim::{BuiltinSimulator, SimConfig, Simulator};
+use crate::sim::{BuiltinSimulator, SimConfig, SimKind, Simulator};
 use nalgebra::Vector3;
 
 /// What the loop reports to an observer after every tick.
@@ -32,15 +32,28 @@ pub struct LoopSample<'a> {
     pub command: [f64; 3],
 }
 
-/// Runs the loop from the standing pose in the built-in simulator.
+/// Runs the loop from the standing pose in the simulator `config.simulator`.
 pub fn run(config: &LoopConfig) -> Result<LoopMetrics, LoopError> {
     run_observed(config, &mut |_| {})
 }
 
-/// [`run`], calling `observer` after every tick (logging, progress).
+/// [`run`], calling `observer` after every tick (logging, progress). MuJoCo in a build without the
+/// `mujoco` feature is an error that says how to enable it.
 pub fn run_observed(config: &LoopConfig, observer: &mut dyn FnMut(&LoopSample)) -> Result<LoopMetrics, LoopError> {
-    let mut sim = BuiltinSimulator::solo12(SimConfig::default()).map_err(LoopError::from_display)?;
-    run_in(&mut sim, config, observer)
+    match config.simulator {
+        SimKind::Builtin => {
+            let mut sim = BuiltinSimulator::solo12(SimConfig::default()).map_err(LoopError::from_display)?;
+            run_in(&mut sim, config, observer)
+        }
+        #[cfg(feature = "mujoco")]
+        SimKind::Mujoco => {
+            let (sim_config, params) = crate::sim::mujoco_settings();
+            let mut sim = crate::sim::MujocoSimulator::solo12(sim_config, params).map_err(LoopError::from_display)?;
+            run_in(&mut sim, config, observer)
+        }
+        #[cfg(not(feature = "mujoco"))]
+        SimKind::Mujoco => Err(LoopError(crate::sim::MUJOCO_MISSING.into())),
+    }
 }
 
 /// [`run_observed`] in any simulator of the Solo-12 (its feet in the order FL, FR, HL, HR): resets

@@ -15,6 +15,7 @@ mod builtin;
 mod config;
 mod contact;
 mod error;
+mod kind;
 pub mod mjcf;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
@@ -23,6 +24,7 @@ pub use builtin::BuiltinSimulator;
 pub use config::{ContactParams, FallCriteria, SimConfig};
 pub use contact::{solve_pgs, solve_pgs_with_limits, PgsReport};
 pub use error::SimError;
+pub use kind::{mujoco_settings, SimKind, MUJOCO_MISSING};
 pub use mjcf::{mjcf, Cone, Integrator, MujocoParams};
 #[cfg(feature = "mujoco")]
 pub use mujoco::MujocoSimulator;

@@ -5,7 +5,7 @@
 use crate::closed_loop::{base_motion, run, run_observed, LoopConfig, LoopError};
 use crate::mpc::OcpKind;
 use crate::planning::Foot;
-use crate::sim::{BaseWrench, WrenchFrame};
+use crate::sim::{BaseWrench, SimKind, WrenchFrame};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -25,17 +25,30 @@ pub struct PerturbSettings {
     pub bisection_steps: usize,
     /// Upper end of the bisection bracket (N, magnitude). Default 800.
     pub max_force: f64,
+    /// The simulator of every run. Default: the built-in one.
+    pub simulator: SimKind,
 }
 
 impl Default for PerturbSettings {
     fn default() -> Self {
-        Self { force: -165.0, duration: 0.011, start: 2.0, run_time: 5.0, bisection_steps: 8, max_force: 800.0 }
+        Self {
+            force: -165.0,
+            duration: 0.011,
+            start: 2.0,
+            run_time: 5.0,
+            bisection_steps: 8,
+            max_force: 800.0,
+            simulator: SimKind::Builtin,
+        }
     }
 }
 
 impl PerturbSettings {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LoopError> {
+        if !self.simulator.available() {
+            return Err(LoopError(crate::sim::MUJOCO_MISSING.into()));
+        }
         let positive = [("duration", self.duration), ("run_time", self.run_time), ("max_force", self.max_force)];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -59,6 +72,7 @@ impl PerturbSettings {
 
     fn config(&self, ocp: OcpKind, force: f64) -> Result<LoopConfig, LoopError> {
         let mut cfg = LoopConfig::trot(ocp, 0.0, self.run_time)?;
+        cfg.simulator = self.simulator;
         cfg.push = Some(BaseWrench {
             force: Vector3::new(0.0, force, 0.0),
             torque: Vector3::zeros(),

@@ -8,6 +8,7 @@
 use crate::closed_loop::{run, LoopConfig, LoopError};
 use crate::mpc::OcpKind;
 use crate::planning::{BaseVelocity, RampParams};
+use crate::sim::SimKind;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -77,6 +78,8 @@ pub struct RegionSettings {
     pub velocity_tolerance: f64,
     /// Largest `|mean ωz − ωz_cmd|` (rad/s) over the window. Default 0.2.
     pub yaw_rate_tolerance: f64,
+    /// The simulator of every cell. Default: the built-in one.
+    pub simulator: SimKind,
 }
 
 impl Default for RegionSettings {
@@ -92,6 +95,7 @@ impl Default for RegionSettings {
             steady: 2.0,
             velocity_tolerance: 0.1,
             yaw_rate_tolerance: 0.2,
+            simulator: SimKind::Builtin,
         }
     }
 }
@@ -99,6 +103,9 @@ impl Default for RegionSettings {
 impl RegionSettings {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LoopError> {
+        if !self.simulator.available() {
+            return Err(LoopError(crate::sim::MUJOCO_MISSING.into()));
+        }
         if self.grid < 2 {
             return Err(LoopError(format!("the grid needs at least 2 points per axis, got {}", self.grid)));
         }
@@ -168,6 +175,7 @@ pub fn run_cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, s: &RegionSettin
     (cfg.command, cfg.ramp) = (command, s.ramp);
     let steady_from = cfg.steady_from()?;
     cfg.duration = steady_from + s.steady;
+    cfg.simulator = s.simulator;
     let m = run(&cfg)?;
     let mean = [m.vx_mean, m.vy_mean, m.wz_mean];
     let verr = ((mean[0] - command.vx).powi(2) + (mean[1] - command.vy).powi(2)).sqrt();

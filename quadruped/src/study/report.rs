@@ -6,6 +6,7 @@ use super::region::{axis_extents, Plane, RegionCell, RegionCount, RegionSettings
 use super::table_one::BenchRow;
 use crate::baseline::QpComparison;
 use crate::mpc::OcpKind;
+use crate::sim::SimKind;
 use std::fmt::Write as _;
 
 /// Everything the study measured.
@@ -79,7 +80,12 @@ fn fmt_extent(e: Option<[(f64, f64); 2]>, k: usize) -> String {
 /// Renders the report (Markdown; images referenced relative to the report's folder).
 pub fn render_report(r: &StudyResults) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Results: the paper's study reproduced in the built-in simulator\n");
+    let sim = r.region.simulator;
+    let (where_, features) = match sim {
+        SimKind::Builtin => ("the built-in simulator", ""),
+        SimKind::Mujoco => ("MuJoCo 3.17.0", " --features mujoco"),
+    };
+    let _ = writeln!(s, "# Results: the paper's study reproduced in {where_}\n");
     if r.quick {
         let _ = writeln!(
             s,
@@ -90,9 +96,10 @@ pub fn render_report(r: &StudyResults) -> String {
     }
     let _ = writeln!(
         s,
-        "Produced by `cargo run --release -p quadruped -- study{} --out <DIR>` ({} threads). Every number \
+        "Produced by `cargo run --release -p quadruped{features} -- study{}{} --out <DIR>` ({} threads). Every number \
          below is measured by that command; the paper's and the original code's numbers are quoted for \
          comparison (Corbères et al., ICRA 2021, and the result files of the original code).\n",
+        if sim == SimKind::Builtin { "" } else { " --sim mujoco" },
         if r.quick { " --quick" } else { "" },
         r.threads
     );
