@@ -320,3 +320,94 @@ fn two_second_trot_stays_close() {
     );
     assert!(dxy < 0.01 && dz < 2e-3, "{dxy} {dz}");
 }
+
+/// Largest slip distance of a foot (the horizontal velocity of its contact point integrated over
+/// time; rolling does not count) while a lateral world force of a tenth of the friction limit
+/// (0.1 μ m g, which the PD-held legs resist without tipping) pushes the standing robot's base for
+/// 1 s: zero for sticking contacts, the creep of a soft friction model otherwise.
+fn slip_under_push(sim: &mut dyn Simulator) -> f64 {
+    sim.reset(&q0_standing(), &[0.0; 18]).unwrap();
+    for _ in 0..500 {
+        let tau = pd(sim);
+        sim.step(&tau).unwrap();
+    }
+    let mg = solo12().total_mass() * 9.81;
+    sim.apply_base_wrench(quadruped::sim::BaseWrench {
+        force: Vector3::new(0.0, 0.1 * mg, 0.0),
+        torque: Vector3::zeros(),
+        frame: quadruped::sim::WrenchFrame::World,
+        start: sim.time(),
+        duration: 1.0,
+    })
+    .unwrap();
+    let mut slip = [0.0f64; 4];
+    let dt = sim.control_period();
+    for _ in 0..1000 {
+        let tau = pd(sim);
+        sim.step(&tau).unwrap();
+        for (s, c) in slip.iter_mut().zip(sim.contacts()) {
+            *s += c.contact_velocity.xy().norm() * dt;
+        }
+    }
+    assert!(!sim.has_fallen());
+    slip.iter().fold(0.0, |m, s| m.max(*s))
+}
+
+/// The table of docs/simulator.md: what each MuJoCo contact setting does to penetration, slip,
+/// impact forces and the trot, beside the built-in simulator. Run with
+/// `cargo test --release -p quadruped --features mujoco --test sim_cross_validation -- --ignored --nocapture`.
+#[test]
+#[ignore = "prints the settings table of docs/simulator.md"]
+fn contact_settings_table() {
+    let (ours, p) = mujoco_settings();
+    let mujoco_defaults = MujocoParams {
+        solref: [0.02, 1.0],
+        solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
+        solref_limit: [0.02, 1.0],
+        cone: quadruped::sim::Cone::Pyramidal,
+        impratio: 1.0,
+        noslip_iterations: 0,
+        iterations: 100,
+        tolerance: 1e-8,
+        integrator: Integrator::Euler,
+    };
+    let rows: Vec<(&str, SimConfig, MujocoParams)> = vec![
+        ("ours (0.5 ms, solref 0.004, impratio 10, noslip 5, elliptic)", ours.clone(), p.clone()),
+        ("MuJoCo's defaults (at 1 ms)", SimConfig::default(), mujoco_defaults),
+        ("ours, noslip 0", ours.clone(), MujocoParams { noslip_iterations: 0, ..p.clone() }),
+        ("ours, impratio 1", ours.clone(), MujocoParams { impratio: 1.0, ..p.clone() }),
+        (
+            "ours, noslip 0 and impratio 1",
+            ours.clone(),
+            MujocoParams { impratio: 1.0, noslip_iterations: 0, ..p.clone() },
+        ),
+        ("ours, solref 0.02 (softer)", ours.clone(), MujocoParams { solref: [0.02, 1.0], ..p.clone() }),
+        ("ours, pyramidal cone", ours.clone(), MujocoParams { cone: quadruped::sim::Cone::Pyramidal, ..p.clone() }),
+        ("ours at 1 ms (one step per control period)", SimConfig::default(), p.clone()),
+    ];
+    let tb = trot(&mut builtin(SimConfig::default()));
+    let report = |name: &str, sim: &mut dyn Simulator, trot_diff: f64| {
+        let s = stand(sim);
+        let d = drop(sim);
+        let slip = slip_under_push(sim);
+        println!(
+            "| {name} | {:.3} | {:.1e} | {:.1e} | {:.2} | {:.0} | {:.2e} |",
+            -s.gap * 1e3,
+            s.drift,
+            slip,
+            -d.penetration * 1e3,
+            d.peak_force,
+            trot_diff
+        );
+    };
+    println!("| simulator | standing penetration (mm) | standing drift (m) | foot slip under a 0.1 μmg push (m) | drop penetration (mm) | drop peak force (N) | 2 s trot vs builtin (m) |");
+    println!("|---|---|---|---|---|---|---|");
+    report("built-in", &mut builtin(SimConfig::default()), 0.0);
+    for (name, config, params) in rows {
+        let mut sim = mujoco(config, params);
+        let tm = trot(&mut sim);
+        let diff =
+            tb.iter().zip(&tm).fold(0.0f64, |m, (a, b)| m.max(((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()));
+        report(name, &mut sim, diff);
+    }
+}

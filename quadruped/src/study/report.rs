@@ -206,10 +206,14 @@ fn regions(s: &mut String, r: &StudyResults) {
             r.region_wall_s.get(k).copied().unwrap_or(f64::NAN)
         );
     }
+    let ours = match r.region.simulator {
+        SimKind::Builtin => "the built-in simulator",
+        SimKind::Mujoco => "MuJoCo 3.17.0",
+    };
     let _ = writeln!(
         s,
         "\nThe paper's ordering claims: non-linear ≥ linear, footstep best. The original counts come from a \
-         looser success test (no velocity check) and PyBullet; ours from the built-in simulator.\n"
+         looser success test (no velocity check) and PyBullet; ours from {ours}.\n"
     );
     let _ = writeln!(s, "![vx-vy plane](region_vx-vy.png)\n\n![vx-wz plane](region_vx-wz.png)\n");
     let _ = writeln!(s, "Per-cell results: `region_vx-vy.csv`, `region_vx-wz.csv`.\n");
