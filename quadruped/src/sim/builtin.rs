@@ -357,7 +357,8 @@ impl BuiltinSimulator {
             let (lo, up) = (qk - body.limits.lower, body.limits.upper - qk);
             let (gap, sign) = if lo <= up { (lo, 1.0) } else { (up, -1.0) };
             // Within reach of this step at the current speed, or within the margin.
-            if !(gap - h * self.v[body.idx_v].abs() < LIMIT_MARGIN) {
+            let reach = gap - h * self.v[body.idx_v].abs();
+            if reach.is_nan() || reach >= LIMIT_MARGIN {
                 self.warm_limits[joint] = 0.0;
                 continue;
             }

@@ -198,7 +198,7 @@ pub fn mjcf(model: &Model, feet: &[&str], config: &SimConfig, params: &MujocoPar
             join(&quat_wxyz(&p.rotation))
         );
         let inertia = &body.inertia;
-        if !(inertia.mass > 0.0) {
+        if inertia.mass.is_nan() || inertia.mass <= 0.0 {
             return Err(SimError::InvalidParameter(format!("body {} has no mass; MuJoCo needs one", body.name)));
         }
         let c = &inertia.inertia;
