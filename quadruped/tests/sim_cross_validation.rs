@@ -165,6 +165,38 @@ fn standing_forces_and_drift_agree() {
     assert!(m.gap > -1e-3 && m.gap < 0.0, "MuJoCo penetration {}", m.gap);
 }
 
+/// Standing under a lateral world push of 0.1 m·g on the base: once settled, the feet's friction
+/// forces balance it in both simulators (the tangential forces come out of MuJoCo's contact frames
+/// with the right sign, and the world-frame wrench reaches MuJoCo's free joint as given).
+#[test]
+fn friction_balances_a_lateral_push_in_both() {
+    let mg = solo12().total_mass() * 9.81;
+    let push = quadruped::sim::BaseWrench {
+        force: Vector3::new(0.0, 0.1 * mg, 0.0),
+        torque: Vector3::zeros(),
+        frame: quadruped::sim::WrenchFrame::World,
+        start: 0.5,
+        duration: 2.0,
+    };
+    let (config, params) = mujoco_settings();
+    let sims: [&mut dyn Simulator; 2] = [&mut builtin(SimConfig::default()), &mut mujoco(config, params)];
+    for sim in sims {
+        sim.reset(&q0_standing(), &[0.0; 18]).unwrap();
+        sim.apply_base_wrench(push).unwrap();
+        let mut f = Vector3::zeros();
+        for k in 0..2000 {
+            let tau = pd(sim);
+            sim.step(&tau).unwrap();
+            if k >= 1500 {
+                f += sim.contacts().iter().map(|c| c.force).sum::<Vector3<f64>>() / 500.0;
+            }
+        }
+        println!("lateral push {:.3} N: mean ground force {:.4?} N", push.force.y, f.as_slice());
+        assert!((f.y + push.force.y).abs() < 0.02 * push.force.y, "friction {} against {}", f.y, push.force.y);
+        assert!((f.z - mg).abs() < 0.01 * mg && f.x.abs() < 0.01 * mg);
+    }
+}
+
 struct Drop {
     touchdown: f64,
     /// Rise of the base after its lowest point (the PD legs' rebound).
