@@ -41,6 +41,7 @@ with zipfile.ZipFile(whl) as z:
     with z.open("mujoco/" + so) as src, open(f"{lib}/{so}", "wb") as dst:
         shutil.copyfileobj(src, dst)
 EOF
+    rm -rf "$wheels"
     echo "mujoco_setup.sh: unpacked $lib/$so" >&2
 fi
 ln -sf "$so" "$lib/libmujoco.so"
