@@ -92,3 +92,24 @@ fn bad_inputs_are_errors() {
     let no_feet = mjcf(&solo12(), &["NOPE"], &SimConfig::default(), &MujocoParams::default());
     assert!(no_feet.is_err());
 }
+
+/// A step that blows up (an absurd base force) is an error, not a MuJoCo reset in disguise: the
+/// state is rolled back to the step's start and the robot counts as fallen.
+#[test]
+fn a_diverging_step_is_an_error_and_rolls_back() {
+    let mut s = sim(SimConfig::default());
+    let q = q0_standing();
+    s.reset(&q, &[0.0; 18]).unwrap();
+    s.apply_base_wrench(quadruped::sim::BaseWrench {
+        force: Vector3::new(0.0, 0.0, 1e300),
+        torque: Vector3::new(1e300, 0.0, 0.0),
+        frame: quadruped::sim::WrenchFrame::World,
+        start: 0.0,
+        duration: 1.0,
+    })
+    .unwrap();
+    let e = s.step(&[0.0; 12]).unwrap_err();
+    assert!(matches!(e, quadruped::sim::SimError::Diverged { .. }), "{e}");
+    assert_eq!(s.q(), &q);
+    assert!(s.has_fallen());
+}

@@ -4,8 +4,9 @@
 //! Semantics are those of [`super::BuiltinSimulator`]: one [`Simulator::step`] holds the clipped
 //! torques for `control_period`, in `substeps` MuJoCo steps of `control_period / substeps`; external
 //! wrenches are evaluated at each substep's midpoint time; contact forces are averaged over the control
-//! period; the fall criteria are the same; a non-finite state or a MuJoCo bad-acceleration warning
-//! rolls the state back to the step's start and is [`SimError::Diverged`].
+//! period; the fall criteria are the same; a non-finite state or a MuJoCo bad-state warning (after
+//! which MuJoCo resets itself) rolls the state back to the step's start and is
+//! [`SimError::Diverged`].
 //!
 //! Conventions converted at the boundary:
 //! - quaternion: ours `(x, y, z, w)`, MuJoCo's `qpos[3..7]` `(w, x, y, z)`;
@@ -23,6 +24,7 @@
 use std::sync::Once;
 
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
+use mujoco_rs::wrappers::mj_data::MjtWarning;
 use nalgebra::{DMatrix, UnitQuaternion, Vector3};
 
 use super::config::SimConfig;
@@ -33,8 +35,9 @@ use crate::robot::{frame_jacobian_into, root_placement, shifted_point_jacobian, 
 
 const MAX_WRENCHES: usize = 8;
 
-/// MuJoCo's `mjWARN_BADQACC`: the index of the bad-acceleration counter in `mjData.warning`.
-const WARN_BADQACC: usize = 6;
+/// MuJoCo's warnings after which it resets the simulation (bad position, velocity, acceleration).
+const RESET_WARNINGS: [MjtWarning; 3] =
+    [MjtWarning::mjWARN_BADQPOS, MjtWarning::mjWARN_BADQVEL, MjtWarning::mjWARN_BADQACC];
 
 static LOG_HOOK: Once = Once::new();
 
@@ -311,8 +314,9 @@ impl MujocoSimulator {
         Ok(())
     }
 
-    fn bad_acceleration_count(&self) -> i32 {
-        self.mj.warning()[WARN_BADQACC].number
+    /// How many times MuJoCo found a bad state and reset itself.
+    fn reset_warning_count(&self) -> i64 {
+        RESET_WARNINGS.iter().map(|&w| i64::from(self.mj.warning()[w as usize].number)).sum()
     }
 }
 
@@ -374,7 +378,7 @@ impl Simulator for MujocoSimulator {
         self.q_save.copy_from_slice(&self.q);
         self.v_save.copy_from_slice(&self.v);
         self.impulse_sum.iter_mut().for_each(|s| *s = Vector3::zeros());
-        let warnings = self.bad_acceleration_count();
+        let warnings = self.reset_warning_count();
         let ns = self.config.substeps;
         let h = self.config.control_period / ns as f64;
         for s in 0..ns {
@@ -384,7 +388,7 @@ impl Simulator for MujocoSimulator {
         }
         self.read_state();
         let finite = self.q.iter().chain(&self.v).all(|x| x.is_finite());
-        if !finite || self.bad_acceleration_count() != warnings {
+        if !finite || self.reset_warning_count() != warnings {
             let (q, v) = (self.q_save.clone(), self.v_save.clone());
             self.write_state(&q, &v);
             self.mj.forward();
