@@ -39,6 +39,7 @@ use nalgebra::{DMatrix, Vector3};
 use super::config::SimConfig;
 use super::contact::solve_pgs_with_limits;
 use super::error::SimError;
+use super::wrench::WrenchSchedule;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
 use crate::robot::nonlinear_effects_same_q;
 use crate::robot::MultibodyError;
@@ -48,7 +49,6 @@ use crate::robot::{
 use ocp_core::cholesky::{factor_in_place, solve_in_place, solve_lower_in_place, solve_upper_in_place};
 use ocp_core::simd::Plain;
 
-const MAX_WRENCHES: usize = 8;
 /// A joint limit enters the constraint problem when the joint's distance to it, less what the joint
 /// covers in one step at its current speed, is below this (rad).
 pub const LIMIT_MARGIN: f64 = 0.02;
@@ -89,7 +89,7 @@ pub struct BuiltinSimulator {
     warm_limits: Vec<f64>,
     impulse_sum: Vec<Vector3<f64>>,
     contacts: Vec<ContactState>,
-    wrenches: [Option<BaseWrench>; MAX_WRENCHES],
+    wrenches: WrenchSchedule,
     time: f64,
     steps: u64,
     fallen: bool,
@@ -149,7 +149,7 @@ impl BuiltinSimulator {
             warm_limits: vec![0.0; nj],
             impulse_sum: vec![Vector3::zeros(); nc],
             contacts,
-            wrenches: [None; MAX_WRENCHES],
+            wrenches: WrenchSchedule::default(),
             time: 0.0,
             steps: 0,
             fallen: false,
@@ -185,16 +185,14 @@ impl BuiltinSimulator {
     fn external_wrench(&mut self, t: f64) {
         self.gen_force[..6].iter_mut().for_each(|x| *x = 0.0);
         let rot = self.data.o_m_i[0].rotation;
-        for w in self.wrenches.iter().flatten() {
-            if t >= w.start && t < w.start + w.duration {
-                let (f, n) = match w.frame {
-                    WrenchFrame::Base => (w.force, w.torque),
-                    WrenchFrame::World => (rot.tr_mul(&w.force), rot.tr_mul(&w.torque)),
-                };
-                for k in 0..3 {
-                    self.gen_force[k] += f[k];
-                    self.gen_force[3 + k] += n[k];
-                }
+        for w in self.wrenches.active(t) {
+            let (f, n) = match w.frame {
+                WrenchFrame::Base => (w.force, w.torque),
+                WrenchFrame::World => (rot.tr_mul(&w.force), rot.tr_mul(&w.torque)),
+            };
+            for k in 0..3 {
+                self.gen_force[k] += f[k];
+                self.gen_force[3 + k] += n[k];
             }
         }
     }
@@ -418,7 +416,7 @@ impl Simulator for BuiltinSimulator {
         self.time = 0.0;
         self.steps = 0;
         self.fallen = false;
-        self.wrenches = [None; MAX_WRENCHES];
+        self.wrenches.clear();
         self.tau_applied.iter_mut().for_each(|x| *x = 0.0);
         self.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
         self.warm_limits.iter_mut().for_each(|w| *w = 0.0);
@@ -482,35 +480,16 @@ impl Simulator for BuiltinSimulator {
             self.contacts[c].force = self.impulse_sum[c] / dt;
         }
         let end = self.time;
-        for w in self.wrenches.iter_mut() {
-            if matches!(w, Some(x) if x.start + x.duration <= end) {
-                *w = None;
-            }
-        }
+        self.wrenches.expire(end);
         self.check_fall()
     }
 
     fn apply_base_wrench(&mut self, wrench: BaseWrench) -> Result<(), SimError> {
-        let finite = wrench.force.iter().chain(wrench.torque.iter()).all(|x| x.is_finite())
-            && wrench.start.is_finite()
-            && wrench.duration.is_finite();
-        if !finite {
-            return Err(SimError::NonFinite { what: "wrench" });
-        }
-        if wrench.duration <= 0.0 {
-            return Err(SimError::InvalidParameter("wrench duration must be > 0".into()));
-        }
-        match self.wrenches.iter_mut().find(|w| w.is_none()) {
-            Some(slot) => {
-                *slot = Some(wrench);
-                Ok(())
-            }
-            None => Err(SimError::TooManyWrenches(MAX_WRENCHES)),
-        }
+        self.wrenches.add(wrench)
     }
 
     fn clear_wrenches(&mut self) {
-        self.wrenches = [None; MAX_WRENCHES];
+        self.wrenches.clear();
     }
     fn time(&self) -> f64 {
         self.time

@@ -19,6 +19,7 @@ mod kind;
 pub mod mjcf;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
+mod wrench;
 
 pub use builtin::BuiltinSimulator;
 pub use config::{ContactParams, FallCriteria, SimConfig};

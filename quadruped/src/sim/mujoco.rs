@@ -30,10 +30,9 @@ use nalgebra::{DMatrix, UnitQuaternion, Vector3};
 use super::config::SimConfig;
 use super::error::SimError;
 use super::mjcf::{mjcf, MujocoParams, ROOT_JOINT};
+use super::wrench::WrenchSchedule;
 use super::{BaseWrench, ContactState, Simulator, WrenchFrame};
 use crate::robot::{frame_jacobian_into, root_placement, shifted_point_jacobian, solo12, Data, Model, ReferenceFrame};
-
-const MAX_WRENCHES: usize = 8;
 
 /// MuJoCo's warnings after which it resets the simulation (bad position, velocity, acceleration).
 const RESET_WARNINGS: [MjtWarning; 3] =
@@ -67,7 +66,7 @@ pub struct MujocoSimulator {
     contacts: Vec<ContactState>,
     jac6: DMatrix<f64>,
     jpoint: DMatrix<f64>,
-    wrenches: [Option<BaseWrench>; MAX_WRENCHES],
+    wrenches: WrenchSchedule,
     time: f64,
     steps: u64,
     fallen: bool,
@@ -142,7 +141,7 @@ impl MujocoSimulator {
             contacts,
             jac6: DMatrix::zeros(6, nv),
             jpoint: DMatrix::zeros(3, nv),
-            wrenches: [None; MAX_WRENCHES],
+            wrenches: WrenchSchedule::default(),
             time: 0.0,
             steps: 0,
             fallen: false,
@@ -229,17 +228,15 @@ impl MujocoSimulator {
             qpos[rq + 6],
         ));
         let (mut f_world, mut n_base) = (Vector3::zeros(), Vector3::zeros());
-        for w in self.wrenches.iter().flatten() {
-            if t >= w.start && t < w.start + w.duration {
-                match w.frame {
-                    WrenchFrame::Base => {
-                        f_world += uq * w.force;
-                        n_base += w.torque;
-                    }
-                    WrenchFrame::World => {
-                        f_world += w.force;
-                        n_base += uq.inverse() * w.torque;
-                    }
+        for w in self.wrenches.active(t) {
+            match w.frame {
+                WrenchFrame::Base => {
+                    f_world += uq * w.force;
+                    n_base += w.torque;
+                }
+                WrenchFrame::World => {
+                    f_world += w.force;
+                    n_base += uq.inverse() * w.torque;
                 }
             }
         }
@@ -354,7 +351,7 @@ impl Simulator for MujocoSimulator {
         self.time = 0.0;
         self.steps = 0;
         self.fallen = false;
-        self.wrenches = [None; MAX_WRENCHES];
+        self.wrenches.clear();
         self.tau_applied.iter_mut().for_each(|x| *x = 0.0);
         self.impulse_sum.iter_mut().for_each(|s| *s = Vector3::zeros());
         self.contacts.iter_mut().for_each(|c| c.active = false);
@@ -401,35 +398,16 @@ impl Simulator for MujocoSimulator {
         self.time = self.steps as f64 * self.config.control_period;
         self.update_feet(true)?;
         let end = self.time;
-        for w in self.wrenches.iter_mut() {
-            if matches!(w, Some(x) if x.start + x.duration <= end) {
-                *w = None;
-            }
-        }
+        self.wrenches.expire(end);
         self.check_fall()
     }
 
     fn apply_base_wrench(&mut self, wrench: BaseWrench) -> Result<(), SimError> {
-        let finite = wrench.force.iter().chain(wrench.torque.iter()).all(|x| x.is_finite())
-            && wrench.start.is_finite()
-            && wrench.duration.is_finite();
-        if !finite {
-            return Err(SimError::NonFinite { what: "wrench" });
-        }
-        if wrench.duration <= 0.0 {
-            return Err(SimError::InvalidParameter("wrench duration must be > 0".into()));
-        }
-        match self.wrenches.iter_mut().find(|w| w.is_none()) {
-            Some(slot) => {
-                *slot = Some(wrench);
-                Ok(())
-            }
-            None => Err(SimError::TooManyWrenches(MAX_WRENCHES)),
-        }
+        self.wrenches.add(wrench)
     }
 
     fn clear_wrenches(&mut self) {
-        self.wrenches = [None; MAX_WRENCHES];
+        self.wrenches.clear();
     }
     fn time(&self) -> f64 {
         self.time
