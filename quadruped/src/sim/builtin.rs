@@ -374,8 +374,7 @@ impl BuiltinSimulator {
 
     fn check_fall(&mut self) -> Result<(), SimError> {
         let m = root_placement(&self.model, &self.q)?;
-        let up = m.rotation[(2, 2)];
-        if m.translation.z < self.config.fall.min_base_height || up < self.config.fall.max_tilt.cos() {
+        if self.config.fall.fallen(&m) {
             self.fallen = true;
         }
         Ok(())

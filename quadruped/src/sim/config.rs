@@ -52,6 +52,14 @@ impl Default for FallCriteria {
     }
 }
 
+impl FallCriteria {
+    /// Whether a base at placement `base` (world) has fallen: origin below `min_base_height`, or
+    /// its z axis tilted more than `max_tilt` (`R₂₂ < cos max_tilt`).
+    pub fn fallen(&self, base: &crate::robot::Se3) -> bool {
+        base.translation.z < self.min_base_height || base.rotation[(2, 2)] < self.max_tilt.cos()
+    }
+}
+
 /// Configuration of [`super::BuiltinSimulator`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
