@@ -1,6 +1,7 @@
 //! The settings of one closed-loop run.
 
 use super::error::LoopError;
+use super::velocity_integral::IntegralGains;
 use crate::mpc::{MpcSettings, OcpKind};
 use crate::planning::{BaseVelocity, FootstepParams, Gait, RampParams, VelocityCommand};
 use crate::sim::{BaseWrench, SimKind};
@@ -34,6 +35,8 @@ pub struct LoopConfig {
     pub wbc: WbcSettings,
     /// The simulator of [`super::run`] and [`super::run_observed`]. Default: the built-in one.
     pub simulator: SimKind,
+    /// Integral action on the horizontal velocity command ([`super::VelocityIntegral`]).
+    pub velocity_integral: IntegralGains,
 }
 
 /// Default [`LoopConfig::timing_gain`]: a time constant of about three MPC cycles (60 ms). The Δt
@@ -60,6 +63,7 @@ impl LoopConfig {
             swing: SwingParams::default(),
             wbc: WbcSettings::default(),
             simulator: SimKind::Builtin,
+            velocity_integral: IntegralGains::default(),
         }
     }
 

@@ -6,6 +6,7 @@ use super::error::{ControlError, LoopError};
 use super::gait_clock::GaitClock;
 use super::metrics::Timings;
 use super::state::centroidal_state;
+use super::velocity_integral::VelocityIntegral;
 use crate::mpc::{footholds_from_plan, Mpc, MpcInput};
 use crate::planning::{
     Foot, FootstepInput, FootstepPlanner, Gait, ReferenceParams, ReferenceTrajectory, VelocityCommand,
@@ -68,6 +69,7 @@ pub struct LocomotionController {
     clock: GaitClock,
     timing_gain: f64,
     command: VelocityCommand,
+    integral: VelocityIntegral,
     planner: FootstepPlanner,
     references: ReferenceTrajectory,
     mpc: Mpc,
@@ -101,6 +103,7 @@ impl LocomotionController {
         }
         let mpc = Mpc::new(settings).map_err(LoopError::from_display)?;
         let command = VelocityCommand::new(config.command, config.ramp).map_err(LoopError::from_display)?;
+        let integral = VelocityIntegral::new(config.velocity_integral)?;
         let planner = FootstepPlanner::new(config.footsteps).map_err(LoopError::from_display)?;
         let references = ReferenceTrajectory::new(n, ReferenceParams { dt, ..ReferenceParams::default() })
             .map_err(LoopError::from_display)?;
@@ -116,6 +119,7 @@ impl LocomotionController {
             clock: GaitClock::default(),
             timing_gain: gain,
             command,
+            integral,
             planner,
             references,
             mpc,
@@ -192,7 +196,9 @@ impl LocomotionController {
             [l[0], l[1]]
         });
         let cmd = self.command.value_at(t);
-        self.references.update(&state, cmd)?;
+        let dt = self.mpc.settings().dt;
+        let cmd_mpc = self.integral.update(cmd, [state[6], state[7]], dt);
+        self.references.update(&state, cmd_mpc)?;
         let plan = self.planner.plan(
             &self.gait,
             &FootstepInput {
@@ -204,7 +210,6 @@ impl LocomotionController {
             },
         )?;
         let n = self.mpc.settings().nodes;
-        let dt = self.mpc.settings().dt;
         let footholds = footholds_from_plan(&plan, n, &feet_l);
         // a foot already flying continues its swing trajectory: its velocity and acceleration
         // (real time) in L, for the Δt OCP's speed penalty; zero for one lifting off now

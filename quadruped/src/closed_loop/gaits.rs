@@ -8,6 +8,7 @@
 
 use super::config::LoopConfig;
 use super::error::LoopError;
+use super::velocity_integral::IntegralGains;
 use crate::mpc::OcpKind;
 use crate::planning::{BaseVelocity, FootstepParams, Gait, GaitError};
 
@@ -45,7 +46,7 @@ pub enum GaitPreset {
     Pace,
     /// Bound (front pair / hind pair), period 0.24 s, footholds 0.07 m before and behind the
     /// centre, height weight ×3, swing apex 0.03 m, whole-body controller without its
-    /// base-orientation task and with a posture weight of 0.1.
+    /// base-orientation task and with a posture weight of 0.1, no integral action on the velocity.
     Bound,
 }
 
@@ -110,6 +111,10 @@ impl GaitPreset {
             config.swing.apex = BOUND_SWING_APEX;
             config.wbc.base_orientation.weight = 0.0;
             config.wbc.posture.weight = BOUND_POSTURE_WEIGHT;
+            // the bound's velocity error is not a steady offset (the non-linear OCP overshoots
+            // the command by 14 %) and with an integrator the non-linear and Δt bounds fall
+            // (measured, docs/closed-loop.md)
+            config.velocity_integral = IntegralGains::OFF;
         }
         Ok(config)
     }
@@ -155,6 +160,7 @@ mod tests {
             assert_eq!((&p.swing, &p.wbc), (&d.swing, &d.wbc));
             assert_eq!((b.swing.apex, b.wbc.base_orientation.weight), (BOUND_SWING_APEX, 0.0));
             assert_eq!(b.wbc.posture.weight, BOUND_POSTURE_WEIGHT);
+            assert_eq!((p.velocity_integral, b.velocity_integral), (d.velocity_integral, IntegralGains::OFF));
         }
     }
 }

@@ -10,6 +10,7 @@
 //! | the executed gait timing ([`GaitClock`]) | `gait_clock.rs` |
 //! | the centroidal state and base motion of a measurement | `state.rs` |
 //! | a run in any [`crate::sim::Simulator`] ([`run_in`]) | `run.rs` |
+//! | integral action on the velocity command ([`VelocityIntegral`]) | `velocity_integral.rs` |
 //! | the run's metrics ([`MetricsAccumulator`], [`LoopMetrics`]) | `metrics.rs` |
 //! | errors ([`LoopError`], [`ControlError`]) | `error.rs` |
 //!
@@ -23,6 +24,7 @@ mod gaits;
 mod metrics;
 mod run;
 mod state;
+mod velocity_integral;
 
 pub use config::{LoopConfig, SETTLING_TIME, TIMING_GAIN};
 pub use controller::{LocomotionController, Measurement, TickOutput};
@@ -35,3 +37,4 @@ pub use gaits::{
 pub use metrics::{LoopMetrics, MetricsAccumulator, Timings};
 pub use run::{run, run_in, run_observed, LoopSample};
 pub use state::{base_motion, centroidal_state};
+pub use velocity_integral::{IntegralGains, VelocityIntegral};
