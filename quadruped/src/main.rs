@@ -85,7 +85,7 @@ enum GaitArg {
     Walk,
     /// Lateral pairs, period 0.24 s, feet 5 cm from the midline.
     Pace,
-    /// Front and hind pairs, period 0.24 s, feet 7 cm before and behind the centre.
+    /// Front and hind pairs, period 0.24 s, feet 8 cm before and behind the centre.
     Bound,
 }
 

@@ -14,19 +14,8 @@ fn every_gait_is_in_the_help_with_its_period_and_none_is_warned_about() {
         assert!(!line.contains("no controller"), "walk --help on {gait}: {help}");
     }
     let dir = fresh_dir("cli-gaits", "pace");
-    // The linear controller: the footstep one's pace exceeds the joint limits (closed_loop_gaits.rs).
-    let out = quadruped(&[
-        "walk",
-        "--gait",
-        "pace",
-        "--ocp",
-        "linear",
-        "--duration",
-        "1",
-        "--json",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    // the CLI's default OCP (footstep), joint limits on
+    let out = quadruped(&["walk", "--gait", "pace", "--duration", "1", "--json", "--out", dir.to_str().unwrap()]);
     let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
     assert!(out.status.success(), "stderr: {stderr}");
     assert!(!stderr.contains("warning"), "stderr: {stderr}");

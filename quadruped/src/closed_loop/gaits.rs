@@ -22,7 +22,10 @@ pub const TWO_BEAT_PERIOD: f64 = 0.24;
 pub const PACE_FOOT_Y: f64 = 0.05;
 
 /// Longitudinal distance (m) of the bound's footholds from the body's centre (the trot's: 0.19).
-pub const BOUND_FOOT_X: f64 = 0.07;
+/// At 0.07 the hips pass Solo-12's HFE limit (1.61 rad against 1.45) and, with the limits
+/// enforced, the linear controller's bound falls at 9.5 s and the non-linear and Δt ones drift in
+/// yaw (docs/closed-loop.md).
+pub const BOUND_FOOT_X: f64 = 0.08;
 
 /// Factor on the MPC's CoM-height weight (state weight 2) for the pace and the bound.
 pub const TWO_BEAT_HEIGHT_WEIGHT: f64 = 3.0;
@@ -44,7 +47,7 @@ pub enum GaitPreset {
     /// Pace (lateral pairs FL+HL / FR+HR), period 0.24 s, footholds 0.05 m from the midline,
     /// height weight ×3.
     Pace,
-    /// Bound (front pair / hind pair), period 0.24 s, footholds 0.07 m before and behind the
+    /// Bound (front pair / hind pair), period 0.24 s, footholds 0.08 m before and behind the
     /// centre, height weight ×3, swing apex 0.03 m, whole-body controller without its
     /// base-orientation task and with a posture weight of 0.1, no integral action on the velocity.
     Bound,
@@ -95,7 +98,8 @@ impl GaitPreset {
     /// A run of this gait under `command` for `duration` seconds: [`LoopConfig::new`] with the
     /// default settings of `ocp`, then the gait's footstep heuristic ([`Self::footsteps`]) and,
     /// for the pace and the bound, the CoM-height weight of the MPC times
-    /// [`TWO_BEAT_HEIGHT_WEIGHT`]; for the bound, the swing apex [`BOUND_SWING_APEX`], the
+    /// [`TWO_BEAT_HEIGHT_WEIGHT`]; for the pace, the OCPs' shoulders at the heuristic's
+    /// [`PACE_FOOT_Y`]; for the bound, the swing apex [`BOUND_SWING_APEX`], the
     /// whole-body controller's base-orientation task off and its posture weight
     /// [`BOUND_POSTURE_WEIGHT`].
     ///
@@ -106,6 +110,15 @@ impl GaitPreset {
         config.footsteps = self.footsteps();
         if matches!(self, GaitPreset::Pace | GaitPreset::Bound) {
             config.mpc.weights.state[2] *= TWO_BEAT_HEIGHT_WEIGHT;
+        }
+        if self == GaitPreset::Pace {
+            // the OCPs' nominal footholds (the footstep OCPs' initial foothold parameter and the
+            // shoulder penalty's centres) are the heuristic's: from the trot's, 0.10 m further
+            // out, the footstep controller's step cost pulls the feet outward and its hips leave
+            // the joint limits (HFE 1.94 rad, falls at 0.59 s; docs/closed-loop.md)
+            for s in &mut config.mpc.params.shoulders {
+                s[1] = PACE_FOOT_Y.copysign(s[1]);
+            }
         }
         if self == GaitPreset::Bound {
             config.swing.apex = BOUND_SWING_APEX;
@@ -158,6 +171,10 @@ mod tests {
                 assert_eq!(c.mpc.weights.state[3..], d.mpc.weights.state[3..]);
             }
             assert_eq!((&p.swing, &p.wbc), (&d.swing, &d.wbc));
+            for (ps, ds) in p.mpc.params.shoulders.iter().zip(&d.mpc.params.shoulders) {
+                assert_eq!(*ps, [ds[0], PACE_FOOT_Y.copysign(ds[1])]);
+            }
+            assert_eq!(b.mpc.params.shoulders, d.mpc.params.shoulders);
             assert_eq!((b.swing.apex, b.wbc.base_orientation.weight), (BOUND_SWING_APEX, 0.0));
             assert_eq!(b.wbc.posture.weight, BOUND_POSTURE_WEIGHT);
             assert_eq!((p.velocity_integral, b.velocity_integral), (d.velocity_integral, IntegralGains::OFF));
