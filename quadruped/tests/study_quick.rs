@@ -17,6 +17,8 @@ fn study_quick_writes_the_report_tables_and_figures() {
     for heading in ["## Table I", "## §IX-A", "## Figs. 3–4", "## Figs. 5–6"] {
         assert!(report.contains(heading), "report lacks {heading}");
     }
+    // the region table counts both success tests on the same runs
+    assert!(report.contains("| OCP | vx-vy strict | vx-wz strict | vx-vy original test | vx-wz original test |"));
     // every OCP has a Table I row and a region row
     for ocp in ["linear", "nonlinear", "footstep", "dt-optim"] {
         assert!(report.matches(&format!("| {ocp} |")).count() >= 2, "report lacks rows for {ocp}");

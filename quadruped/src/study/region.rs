@@ -1,13 +1,16 @@
 //! The viable operating region (paper §IX-B, Figs. 3–4): a grid of velocity commands in one
-//! plane, one closed-loop run per cell, a cell viable when the robot does not fall **and** its mean
-//! velocity over a steady window matches the command.
+//! plane, one closed-loop run per cell, a cell viable when it passes the sweep's success test
+//! ([`Success`]).
 //!
-//! The original code counted a run as a success when the simulation reached its last tick (facts
-//! §5); the criterion here is stricter: it also needs the commanded velocity to be reached.
+//! The default test is stricter than the original code's: the robot must not fall **and** its mean
+//! velocity over a steady window must match the command; the original counted a run as a success
+//! when the simulation reached its last tick ([`Success::Original`], with [`Ramp::Original`] for
+//! its ramp too; [`super::criteria`] gives the original's rules).
 
+use super::criteria::{Ramp, Success};
 use crate::closed_loop::{run, LoopConfig, LoopError};
 use crate::mpc::OcpKind;
-use crate::planning::{BaseVelocity, RampParams};
+use crate::planning::BaseVelocity;
 use crate::sim::SimKind;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -68,16 +71,21 @@ impl Plane {
 pub struct RegionSettings {
     /// Points per axis (the original: 29, so 841 cells per plane). At least 2.
     pub grid: usize,
-    /// The command ramp. Default: from 0.5 s at 0.5 m/s² and 1.35 rad/s² (every corner reached in
-    /// 2 s; the original's 0.1 m/s² would need 10 s at |vx| = 1).
-    pub ramp: RampParams,
-    /// Length (s) of the steady window, after the ramp and [`crate::closed_loop::SETTLING_TIME`]. Default 2 (the
-    /// original's ~2 s at the commanded speed).
+    /// The command ramp. Default [`Ramp::Default`]: from 0.5 s at 0.5 m/s² and 1.35 rad/s² (every
+    /// corner reached in 2 s; the original's 0.1 m/s² would need 10 s at |vx| = 1). Set it with
+    /// [`RegionSettings::with_ramp`], which sets [`Self::steady`] to the ramp's window.
+    pub ramp: Ramp,
+    /// Length (s) of the steady window, after the ramp and [`crate::closed_loop::SETTLING_TIME`];
+    /// each run ends with it. Default 2 ([`Ramp::steady`]; 1.54 under the original's ramp, whose
+    /// runs went on 2.04 s after the ramp).
     pub steady: f64,
     /// Largest `|mean v_xy − v_cmd|` (m/s) over the window. Default 0.1.
     pub velocity_tolerance: f64,
     /// Largest `|mean ωz − ωz_cmd|` (rad/s) over the window. Default 0.2.
     pub yaw_rate_tolerance: f64,
+    /// The test that makes a cell viable ([`RegionCell::viable`], the counts, the figures).
+    /// Default [`Success::Strict`].
+    pub success: Success,
     /// The simulator of every cell. Default: the built-in one.
     pub simulator: SimKind,
 }
@@ -86,21 +94,22 @@ impl Default for RegionSettings {
     fn default() -> Self {
         Self {
             grid: 29,
-            ramp: RampParams {
-                start_time: 0.5,
-                linear_ticks_per_unit: 2000.0,
-                angular_ticks_per_unit: 2000.0 / 2.7,
-                ..RampParams::default()
-            },
-            steady: 2.0,
+            ramp: Ramp::Default,
+            steady: Ramp::Default.steady(),
             velocity_tolerance: 0.1,
             yaw_rate_tolerance: 0.2,
+            success: Success::Strict,
             simulator: SimKind::Builtin,
         }
     }
 }
 
 impl RegionSettings {
+    /// These settings with the ramp `ramp` and its steady window ([`Ramp::steady`]).
+    pub fn with_ramp(self, ramp: Ramp) -> Self {
+        Self { ramp, steady: ramp.steady(), ..self }
+    }
+
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LoopError> {
         if !self.simulator.available() {
@@ -108,6 +117,11 @@ impl RegionSettings {
         }
         if self.grid < 2 {
             return Err(LoopError(format!("the grid needs at least 2 points per axis, got {}", self.grid)));
+        }
+        if let Ramp::Linear(a) = self.ramp {
+            if !(a.is_finite() && a > 0.0) {
+                return Err(LoopError(format!("the ramp's acceleration must be positive and finite, got {a} m/s²")));
+            }
         }
         for (name, v) in [
             ("steady", self.steady),
@@ -148,7 +162,8 @@ pub struct RegionCell {
     pub time: f64,
     /// Mean `(vx, vy, ωz)` over the steady window (heading frame; NaN if not reached).
     pub mean: [f64; 3],
-    /// Not fallen and the mean velocity within the tolerances.
+    /// Whether the run passes the sweep's success test ([`RegionSettings::success`]); the
+    /// original's test is `!fell`.
     pub viable: bool,
 }
 
@@ -161,28 +176,25 @@ pub struct RegionCount {
     pub plane: &'static str,
     /// Points per axis.
     pub grid: usize,
-    /// Viable cells.
+    /// Viable cells (under the sweep's success test).
     pub viable: usize,
     /// Cells (`grid²`).
     pub total: usize,
 }
 
-/// Runs one cell.
+/// Runs one cell: the command of grid point `(i, j)` ramped by [`RegionSettings::ramp`], the run
+/// going on [`RegionSettings::steady`] seconds past the ramp and the settling time, the cell
+/// viable when it passes [`RegionSettings::success`] ([`Success::judge`]).
 pub fn run_cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, s: &RegionSettings) -> Result<RegionCell, LoopError> {
     let [ra, rb] = plane.ranges();
     let command = plane.command(s.axis_value(ra, i), s.axis_value(rb, j));
     let mut cfg = LoopConfig::trot(ocp, 0.0, 1.0)?;
-    (cfg.command, cfg.ramp) = (command, s.ramp);
+    (cfg.command, cfg.ramp) = (command, s.ramp.params());
     let steady_from = cfg.steady_from()?;
     cfg.duration = steady_from + s.steady;
     cfg.simulator = s.simulator;
     let m = run(&cfg)?;
-    let mean = [m.vx_mean, m.vy_mean, m.wz_mean];
-    let verr = ((mean[0] - command.vx).powi(2) + (mean[1] - command.vy).powi(2)).sqrt();
-    let werr = (mean[2] - command.wz).abs();
-    // a run that ended before the window is not viable (NaN comparisons are false)
-    let viable = !m.fell && verr <= s.velocity_tolerance && werr <= s.yaw_rate_tolerance;
-    Ok(RegionCell {
+    let mut cell = RegionCell {
         ocp: ocp.name(),
         plane: plane.name(),
         i,
@@ -191,9 +203,11 @@ pub fn run_cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, s: &RegionSettin
         fell: m.fell,
         failure: m.failure,
         time: m.time,
-        mean,
-        viable,
-    })
+        mean: [m.vx_mean, m.vy_mean, m.wz_mean],
+        viable: false,
+    };
+    cell.viable = s.success.judge(&cell, s);
+    Ok(cell)
 }
 
 /// Runs every cell of `plane` for every OCP of `ocps` in parallel (rayon, whatever the thread

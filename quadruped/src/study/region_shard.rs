@@ -3,9 +3,11 @@
 //! (JSON lines, full precision); merging the `N` parts gives back the unsharded cells exactly, so
 //! the CSV, PNG and counts written from them are byte-identical to an unsharded run.
 
+use super::criteria::{Ramp, Success};
 use super::region::{run_cell, Plane, RegionCell, RegionSettings};
 use crate::closed_loop::LoopError;
 use crate::mpc::OcpKind;
+use crate::sim::SimKind;
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::fmt;
@@ -59,9 +61,14 @@ pub struct SweepSpec {
     pub ocps: Vec<OcpKind>,
     /// The planes, in the order of the sweep.
     pub planes: Vec<Plane>,
-    /// Grid, ramp and tolerances.
+    /// Grid, ramp, success test, tolerances and simulator.
     pub settings: RegionSettings,
 }
+
+/// The header keys that name the sweep's settings a CLI run can choose, besides its OCPs and
+/// planes; `settings` holds all of them (`{:?}`), so that a part of settings the CLI cannot give is
+/// refused.
+const SETTING_KEYS: [&str; 4] = ["grid", "success", "ramp", "simulator"];
 
 impl SweepSpec {
     /// Every cell `(ocp, plane, i, j)` in the unsharded order.
@@ -77,11 +84,16 @@ impl SweepSpec {
     }
     /// The header line of a part file: the spec, so parts of different sweeps are not merged.
     fn header(&self, shard: Shard) -> Value {
+        let s = &self.settings;
         json!({
             "shard": [shard.k, shard.n],
             "ocps": self.ocps.iter().map(|o| o.name()).collect::<Vec<_>>(),
             "planes": self.planes.iter().map(|p| p.name()).collect::<Vec<_>>(),
-            "settings": format!("{:?}", self.settings),
+            "grid": s.grid,
+            "success": s.success.name(),
+            "ramp": s.ramp.label(),
+            "simulator": s.simulator.name(),
+            "settings": format!("{s:?}"),
         })
     }
 }
@@ -187,6 +199,20 @@ pub fn merge_parts(parts: &[(String, String)]) -> Result<(SweepSpec, Vec<RegionC
     let spec = spec_from(&first.header)?;
     let mut seen = vec![false; n];
     for (p, (name, _)) in parsed.iter().zip(parts) {
+        // the settings a user chooses first, by name: "its success test is original, a's strict"
+        for key in SETTING_KEYS {
+            let (mine, theirs) = (p.header.get(key), first.header.get(key));
+            if mine != theirs {
+                let show = |v: Option<&Value>| v.map_or("missing".to_string(), |v| v.to_string().replace('"', ""));
+                return Err(ShardError(format!(
+                    "{name}: a part of another sweep: its {} is {}, {}'s is {}",
+                    key_name(key),
+                    show(mine),
+                    parts[0].0,
+                    show(theirs)
+                )));
+            }
+        }
         let same = p.shard.n == n && p.header.get("ocps") == first.header.get("ocps");
         let same = same && ["planes", "settings"].iter().all(|k| p.header.get(k) == first.header.get(k));
         if !same {
@@ -225,6 +251,14 @@ pub fn merge_parts(parts: &[(String, String)]) -> Result<(SweepSpec, Vec<RegionC
     Ok((spec, slots.into_iter().map(|c| c.expect("every slot filled: each part holds its whole share")).collect()))
 }
 
+/// What the merge messages call a header key.
+fn key_name(key: &str) -> &str {
+    match key {
+        "success" => "success test",
+        k => k,
+    }
+}
+
 fn spec_from(header: &Value) -> Result<SweepSpec, ShardError> {
     let bad = |what: &str| ShardError(format!("part header: {what}"));
     let names = |k: &str| -> Result<Vec<String>, ShardError> {
@@ -240,11 +274,19 @@ fn spec_from(header: &Value) -> Result<SweepSpec, ShardError> {
         .map(|s| Plane::from_name(s).ok_or_else(|| bad("unknown plane")))
         .collect::<Result<_, _>>()?;
     let text = header.get("settings").and_then(Value::as_str).ok_or_else(|| bad("no settings"))?;
-    // the settings are written by `{:?}`; only the grid is a CLI option, the rest must be the defaults
-    let settings = (2..=201)
-        .map(|grid| RegionSettings { grid, ..RegionSettings::default() })
-        .find(|s| format!("{s:?}") == text)
-        .ok_or_else(|| bad("settings other than the CLI's (default ramp and tolerances, grid 2–201)"))?;
+    let word = |k: &str| header.get(k).and_then(Value::as_str).ok_or_else(|| bad(&format!("no {}", key_name(k))));
+    // the CLI's range of --grid (a header cannot make the merge allocate more)
+    let grid = header.get("grid").and_then(Value::as_u64).ok_or_else(|| bad("no grid"))?;
+    let grid = Some(grid as usize).filter(|g| (2..=201).contains(g)).ok_or_else(|| bad("a grid other than 2–201"))?;
+    let success = Success::from_name(word("success")?).ok_or_else(|| bad("unknown success test"))?;
+    let ramp = Ramp::parse(word("ramp")?).ok_or_else(|| bad("unknown ramp"))?;
+    let simulator = word("simulator")?;
+    let simulator = SimKind::ALL.into_iter().find(|k| k.name() == simulator).ok_or_else(|| bad("unknown simulator"))?;
+    // the settings are written by `{:?}`; besides the named ones, all must be the CLI's
+    let settings = RegionSettings { grid, success, simulator, ..RegionSettings::default() }.with_ramp(ramp);
+    if format!("{settings:?}") != text {
+        return Err(bad("settings other than the CLI's (its tolerances and steady window are the defaults)"));
+    }
     Ok(SweepSpec { ocps, planes, settings })
 }
 
@@ -295,6 +337,53 @@ mod tests {
         assert!(e.0.contains("fewer cells than its share"), "{e}");
         let e = merge_parts(&[("x".into(), "not json".into())]).unwrap_err();
         assert!(e.0.starts_with("x: line 1:"), "{e}");
+    }
+
+    /// The part files `1/2`, `2/2` of a one-plane sweep of grid 2, each with its own settings.
+    fn two_parts(first: RegionSettings, second: RegionSettings) -> Vec<(String, String)> {
+        [first, second]
+            .into_iter()
+            .enumerate()
+            .map(|(n, settings)| {
+                let spec = SweepSpec { ocps: vec![OcpKind::Linear], planes: vec![Plane::VxVy], settings };
+                let s = Shard { k: n + 1, n: 2 };
+                let mine: Vec<_> = spec.jobs().into_iter().enumerate().filter(|(n, _)| s.holds(*n)).collect();
+                let cells: Vec<_> = mine.into_iter().map(|(_, (o, p, i, j))| cell(o, p, i, j)).collect();
+                (format!("p{}", n + 1), part_text(&spec, s, &cells).unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn parts_of_other_success_tests_ramps_or_simulators_are_refused_by_name() {
+        let d = RegionSettings { grid: 2, ..RegionSettings::default() };
+        let original = RegionSettings { success: Success::Original, ..d.clone() };
+        let e = merge_parts(&two_parts(d.clone(), original.clone())).unwrap_err();
+        assert_eq!(e.0, "p2: a part of another sweep: its success test is original, p1's is strict");
+        let e = merge_parts(&two_parts(d.clone(), d.clone().with_ramp(Ramp::Original))).unwrap_err();
+        assert_eq!(e.0, "p2: a part of another sweep: its ramp is original, p1's is default");
+        let e = merge_parts(&two_parts(d.clone().with_ramp(Ramp::Linear(0.25)), d.clone())).unwrap_err();
+        assert_eq!(e.0, "p2: a part of another sweep: its ramp is default, p1's is 0.25");
+        let grid3 = RegionSettings { grid: 3, ..d.clone() };
+        let e = merge_parts(&two_parts(d.clone(), grid3)).unwrap_err();
+        assert!(e.0.contains("its grid is 3, p1's is 2"), "{e}");
+        // every setting the CLI can choose comes back from the header
+        for s in [
+            original.clone().with_ramp(Ramp::Original),
+            d.clone().with_ramp(Ramp::Linear(1.0 / 3.0)),
+            RegionSettings { simulator: SimKind::Mujoco, ..original },
+        ] {
+            let (spec, _) = merge_parts(&two_parts(s.clone(), s.clone())).unwrap();
+            assert_eq!(spec.settings, s);
+        }
+        // settings the CLI cannot give are refused
+        let steady = RegionSettings { steady: 1.0, ..d.clone() };
+        let e = merge_parts(&two_parts(steady.clone(), steady)).unwrap_err();
+        assert!(e.0.contains("settings other than the CLI's"), "{e}");
+        // a part written before the success test and the ramp were named
+        let old = two_parts(d.clone(), d).into_iter().map(|(n, t)| (n, t.replacen(",\"success\":\"strict\"", "", 1)));
+        let e = merge_parts(&old.collect::<Vec<_>>()).unwrap_err();
+        assert_eq!(e.0, "part header: no success test");
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! `report.md` of `quadruped study`: our measurements next to the paper's (Table I, §IX-A,
 //! Figs. 3–6) and the original code's result files (viable-region counts).
 
+use super::criteria::{Ramp, Success};
 use super::perturb::{PerturbRun, PerturbSettings};
 use super::region::{axis_extents, Plane, RegionCell, RegionCount, RegionSettings};
 use super::table_one::BenchRow;
@@ -22,7 +23,7 @@ pub struct StudyResults {
     pub region: RegionSettings,
     /// Every region cell of both planes.
     pub cells: Vec<RegionCell>,
-    /// Viable counts per OCP and plane.
+    /// Viable counts per OCP and plane (under the sweep's success test, `region.success`).
     pub counts: Vec<RegionCount>,
     /// The OCPs swept.
     pub ocps: Vec<OcpKind>,
@@ -59,7 +60,8 @@ fn crocoddyl_table_one(ocp: &str) -> Option<&'static str> {
 }
 
 /// The original code's successes out of 841 (facts §7) for the variant closest to ours:
-/// (name of the result file, vx-vy, vx-wz).
+/// (name of the result file, vx-vy, vx-wz). Its test was [`Success::Original`] under
+/// [`Ramp::Original`].
 fn original_counts(ocp: &str) -> Option<(&'static str, usize, usize)> {
     match ocp {
         // our linear OCP has no shoulder penalty
@@ -96,19 +98,32 @@ pub fn render_report(r: &StudyResults) -> String {
     }
     let _ = writeln!(
         s,
-        "Produced by `cargo run --release -p quadruped{features} -- study{}{} --out <DIR>` ({} threads). Every number \
-         below is measured by that command; the paper's and the original code's numbers are quoted for \
+        "Produced by `cargo run --release -p quadruped{features} -- study{}{}{} --out <DIR>` ({} threads). Every \
+         number below is measured by that command; the paper's and the original code's numbers are quoted for \
          comparison (Corbères et al., ICRA 2021, and the result files of the original code).\n",
         if sim == SimKind::Builtin { "" } else { " --sim mujoco" },
         if r.quick { " --quick" } else { "" },
+        region_flags(&r.region),
         r.threads
     );
 
     table_one(&mut s, r);
     qp_comparison(&mut s, r);
-    regions(&mut s, r);
+    regions(&mut s, &r.region, &r.ocps, &r.cells, &r.region_wall_s);
     pushes(&mut s, r);
     s
+}
+
+/// The `study` options that chose the sweep's ramp and success test, when not the defaults.
+fn region_flags(r: &RegionSettings) -> String {
+    let mut flags = String::new();
+    if r.ramp != Ramp::Default {
+        flags += &format!(" --ramp {}", r.ramp.label());
+    }
+    if r.success != Success::Strict {
+        flags += &format!(" --success {}", r.success.name());
+    }
+    flags
 }
 
 /// Table I: one DDP iteration of each OCP, beside the paper's and Crocoddyl's.
@@ -157,45 +172,70 @@ fn qp_comparison(s: &mut String, r: &StudyResults) {
     );
 }
 
-/// Figs. 3–4: the viable regions of every OCP, beside the original's counts.
-fn regions(s: &mut String, r: &StudyResults) {
+/// Figs. 3–4: the viable regions of every OCP under both success tests, beside the original's
+/// counts.
+fn regions(s: &mut String, region: &RegionSettings, ocps: &[OcpKind], cells: &[RegionCell], wall_s: &[f64]) {
     let _ = writeln!(s, "## Figs. 3–4: viable operating regions\n");
-    let g = r.region.grid;
+    let g = region.grid;
+    let ramp = region.ramp;
+    let p = ramp.params();
+    let (a, w) = ramp.accelerations();
+    let ramp_note = match ramp {
+        Ramp::Original => "as in the original".to_string(),
+        _ => format!(
+            "{:.0}× the original's 0.1 m/s², which needs 10 s to reach |vx| = 1; `study --ramp original` runs the \
+             original's",
+            a / 0.1
+        ),
+    };
     let _ = writeln!(
         s,
         "Trot (period 0.32 s), {g}×{g} commands per plane: vx, vy ∈ [−1, 1] m/s, ωz ∈ [−2.7, 2.7] rad/s. The \
-         command ramps from {:.2} s at {:.2} m/s² and {:.2} rad/s²; after the ramp and {:.1} s of settling, the \
-         mean velocity over {:.1} s must be within {:.2} m/s (horizontal) and {:.2} rad/s of the command, and \
-         the robot must not fall. **This is stricter than the original**, which counted a run as a success when \
-         the simulation reached its last tick (it never checked the velocity), and the ramp is faster than the \
-         original's 0.1 m/s² (which needs 10 s to reach |vx| = 1).\n",
-        r.region.ramp.start_time,
-        1.0 / (r.region.ramp.linear_ticks_per_unit * r.region.ramp.tick),
-        1.0 / (r.region.ramp.angular_ticks_per_unit * r.region.ramp.tick),
+         command follows {}: from {:.2} s at {:.2} m/s² and {:.2} rad/s² ({ramp_note}). Each run ends {:.1} s of \
+         settling and a steady window of {:.2} s after its ramp. Two success tests judge the same runs:\n",
+        ramp.describe(),
+        p.start_time,
+        a,
+        w,
         crate::closed_loop::SETTLING_TIME,
-        r.region.steady,
-        r.region.velocity_tolerance,
-        r.region.yaw_rate_tolerance
+        region.steady,
     );
     let _ = writeln!(
         s,
-        "| OCP | vx-vy viable | vx-wz viable | vx axis | vy axis | ωz axis | original file | original vx-vy | original vx-wz | wall (s) |"
+        "- **strict** (this project's): the robot does not fall, and its mean velocity over the steady window is \
+         within {:.2} m/s (horizontal) and {:.2} rad/s of the command;\n\
+         - **original** (the original code's): the run reaches its last tick, i.e. the robot does not fall and the \
+         controller does not fail; the velocity is not checked.\n",
+        region.velocity_tolerance, region.yaw_rate_tolerance
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
-    for (k, ocp) in r.ocps.iter().enumerate() {
-        let n = |p: Plane| {
-            r.counts.iter().find(|c| c.ocp == ocp.name() && c.plane == p.name()).map(|c| c.viable).unwrap_or(0)
-        };
-        let e1 = axis_extents(&r.cells, *ocp, Plane::VxVy, &r.region);
-        let e2 = axis_extents(&r.cells, *ocp, Plane::VxWz, &r.region);
+    let _ = writeln!(
+        s,
+        "The figures, the axis extents and the CSVs' `viable` column follow the **{}** test (`--success {}`); \
+         the original test is `fell = 0` in the CSVs.\n",
+        region.success.name(),
+        region.success.name()
+    );
+    let _ = writeln!(
+        s,
+        "| OCP | vx-vy strict | vx-wz strict | vx-vy original test | vx-wz original test | vx axis | vy axis | ωz axis | original file | original vx-vy | original vx-wz | wall (s) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for (k, ocp) in ocps.iter().enumerate() {
+        let n = |t: Success, p: Plane| t.count(cells, *ocp, p, region);
+        let e1 = axis_extents(cells, *ocp, Plane::VxVy, region);
+        let e2 = axis_extents(cells, *ocp, Plane::VxWz, region);
         let orig = original_counts(ocp.name());
         let _ = writeln!(
             s,
-            "| {} | {} / {} | {} / {} | {} | {} | {} | {} | {} | {} | {:.0} |",
+            "| {} | {} / {} | {} / {} | {} / {} | {} / {} | {} | {} | {} | {} | {} | {} | {:.0} |",
             ocp.name(),
-            n(Plane::VxVy),
+            n(Success::Strict, Plane::VxVy),
             g * g,
-            n(Plane::VxWz),
+            n(Success::Strict, Plane::VxWz),
+            g * g,
+            n(Success::Original, Plane::VxVy),
+            g * g,
+            n(Success::Original, Plane::VxWz),
             g * g,
             fmt_extent(e1, 0),
             fmt_extent(e1, 1),
@@ -203,17 +243,27 @@ fn regions(s: &mut String, r: &StudyResults) {
             orig.map(|o| o.0).unwrap_or("not in the result files"),
             orig.map(|o| format!("{} / 841", o.1)).unwrap_or("—".into()),
             orig.map(|o| format!("{} / 841", o.2)).unwrap_or("—".into()),
-            r.region_wall_s.get(k).copied().unwrap_or(f64::NAN)
+            wall_s.get(k).copied().unwrap_or(f64::NAN)
         );
     }
-    let ours = match r.region.simulator {
+    let ours = match region.simulator {
         SimKind::Builtin => "the built-in simulator",
         SimKind::Mujoco => "MuJoCo 3.17.0",
     };
+    let like = match ramp {
+        Ramp::Original => "the same test and the same ramp, so the \"original test\" columns compare like with like \
+                           (the simulators differ)"
+            .to_string(),
+        _ => format!(
+            "the original test under the original's ramp: compare them with the \"original test\" columns of \
+             `study --ramp original` (these used {})",
+            ramp.describe()
+        ),
+    };
     let _ = writeln!(
         s,
-        "\nThe paper's ordering claims: non-linear ≥ linear, footstep best. The original counts come from a \
-         looser success test (no velocity check) and PyBullet; ours from {ours}.\n"
+        "\nThe paper's ordering claims: non-linear ≥ linear, footstep best. The original counts come from PyBullet \
+         with {like}; ours from {ours}.\n"
     );
     let _ = writeln!(s, "![vx-vy plane](region_vx-vy.png)\n\n![vx-wz plane](region_vx-wz.png)\n");
     let _ = writeln!(s, "Per-cell results: `region_vx-vy.csv`, `region_vx-wz.csv`.\n");
@@ -263,4 +313,63 @@ fn pushes(s: &mut String, r: &StudyResults) {
         s,
         "![base angles](perturb_angles.png)\n\n![base velocity](perturb_velocity.png)\n\n![stance](perturb_stance.png)\n"
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell(ocp: OcpKind, plane: Plane, i: usize, j: usize, fell: bool, off: bool) -> RegionCell {
+        RegionCell {
+            ocp: ocp.name(),
+            plane: plane.name(),
+            i,
+            j,
+            command: [0.5, 0.0, 0.0],
+            fell,
+            failure: None,
+            time: 3.0,
+            mean: [if off { 0.2 } else { 0.5 }, 0.0, 0.0],
+            viable: false,
+        }
+    }
+
+    /// A 3×3 sweep of one OCP: in each plane one cell fell and two stood off the command.
+    fn sweep(region: &RegionSettings) -> String {
+        let mut cells = Vec::new();
+        for plane in Plane::ALL {
+            for k in 0..9 {
+                let mut c = cell(OcpKind::Footstep, plane, k / 3, k % 3, k == 0, k == 1 || k == 2);
+                c.viable = region.success.judge(&c, region);
+                cells.push(c);
+            }
+        }
+        let mut s = String::new();
+        regions(&mut s, region, &[OcpKind::Footstep], &cells, &[12.0]);
+        s
+    }
+
+    #[test]
+    fn the_regions_table_counts_both_tests_and_says_which_ramp_and_test_it_used() {
+        let strict = RegionSettings { grid: 3, ..RegionSettings::default() };
+        let s = sweep(&strict);
+        assert!(s.contains("| footstep | 6 / 9 | 6 / 9 | 8 / 9 | 8 / 9 |"), "{s}");
+        assert!(s.contains("this project's default ramp: from 0.50 s at 0.50 m/s² and 1.35 rad/s² (5× the original's"));
+        assert!(s.contains("follow the **strict** test"), "{s}");
+        assert!(s.contains("`study --ramp original`"), "{s}");
+        assert!(s.contains("| fstep_sh_0225_2 (shoulder) | 458 / 841 | 382 / 841 | 12 |"), "{s}");
+        // the original's ramp and test: the same counts of the same cells, the like-for-like wording
+        let original = RegionSettings { success: Success::Original, ..strict }.with_ramp(Ramp::Original);
+        let s = sweep(&original);
+        assert!(s.contains("| footstep | 6 / 9 | 6 / 9 | 8 / 9 | 8 / 9 |"), "{s}");
+        assert!(
+            s.contains("the original's ramp: from 0.96 s at 0.10 m/s² and 0.40 rad/s² (as in the original)"),
+            "{s}"
+        );
+        assert!(s.contains("a steady window of 1.54 s"), "{s}");
+        assert!(s.contains("follow the **original** test"), "{s}");
+        assert!(s.contains("compare like with like"), "{s}");
+        assert_eq!(region_flags(&original), " --ramp original --success original");
+        assert_eq!(region_flags(&strict), "");
+    }
 }
