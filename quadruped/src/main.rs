@@ -2,11 +2,11 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use quadruped::cli::args::{
-    Real, Whole, GRID, LINEAR_VELOCITY, PUSH_DURATION, PUSH_FORCE, TRIALS, WALK_DURATION, YAW_RATE,
+    RampArg, Real, Whole, GRID, LINEAR_VELOCITY, PUSH_DURATION, PUSH_FORCE, TRIALS, WALK_DURATION, YAW_RATE,
 };
 use quadruped::mpc::OcpKind;
 use quadruped::sim::SimKind;
-use quadruped::study::bench_ocp;
+use quadruped::study::{bench_ocp, Ramp, RegionSettings, Success};
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -114,6 +114,25 @@ impl SimArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum SuccessArg {
+    /// This project's: the robot does not fall and its mean velocity over the steady window is
+    /// within 0.1 m/s and 0.2 rad/s of the command (the default).
+    Strict,
+    /// The original code's: the run reaches its last tick (no fall, no controller failure); the
+    /// velocity is not checked.
+    Original,
+}
+
+impl SuccessArg {
+    fn success(self) -> Success {
+        match self {
+            SuccessArg::Strict => Success::Strict,
+            SuccessArg::Original => Success::Original,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum PushOcp {
     Footstep,
     DtOptim,
@@ -204,6 +223,12 @@ enum Command {
         /// order is K − 1 modulo N.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+        /// Which test makes a cell viable (the counts, the figures, the CSVs' viable column).
+        #[arg(long, value_enum, default_value = "strict")]
+        success: SuccessArg,
+        #[arg(long, default_value = "default", value_parser = RampArg, value_name = "default|original|M/S²",
+              help = RampArg::help())]
+        ramp: Ramp,
     },
     /// Figs. 5–6: a lateral push while trotting in place; plots of base angles, velocities and the
     /// stance diagram, and the largest push each controller survives (bisection).
@@ -239,6 +264,12 @@ enum Command {
         /// The simulator of the closed-loop runs (regions, pushes).
         #[arg(long, value_enum, default_value = "builtin")]
         sim: SimArg,
+        /// Which test the region figures and the CSVs' viable column follow (the report counts both).
+        #[arg(long, value_enum, default_value = "strict")]
+        success: SuccessArg,
+        #[arg(long, default_value = "default", value_parser = RampArg, value_name = "default|original|M/S²",
+              help = RampArg::help())]
+        ramp: Ramp,
     },
 }
 
@@ -256,16 +287,23 @@ fn run(cli: Cli) -> Res {
         Command::Region { action: Some(RegionAction::Merge { parts, out, json }), .. } => {
             run_region_merge(&parts, out, json)
         }
-        Command::Region { action: None, plane, ocp, sim, grid, out, json, shard } => {
-            run_region(plane, ocp, sim.kind(), grid, out, json, shard.as_deref(), progress)
+        Command::Region { action: None, plane, ocp, sim, grid, out, json, shard, success, ramp } => {
+            let settings = RegionSettings {
+                grid: grid as usize,
+                simulator: sim.kind(),
+                success: success.success(),
+                ..RegionSettings::default()
+            };
+            run_region(plane, ocp, settings.with_ramp(ramp), out, json, shard.as_deref(), progress)
         }
         Command::Perturb { ocp, sim, force, duration, out, json } => {
             run_perturb(ocp, sim.kind(), force, duration, out, json, progress)
         }
-        Command::Study { out, quick, sim } => {
+        Command::Study { out, quick, sim, success, ramp } => {
             use quadruped::cli::study::{study, StudyOptions};
             // the study prints its stages on stderr in any case: a 20-minute run logs where it is
-            study(&StudyOptions { out: out.clone(), quick, sim: sim.kind() }, true)?;
+            let opts = StudyOptions { out: out.clone(), quick, sim: sim.kind(), success: success.success(), ramp };
+            study(&opts, true)?;
             say!("report: {}/report.md", out.display());
             Ok(())
         }
@@ -389,21 +427,20 @@ fn run_qp_compare(vx: f64, json: bool) -> Res {
 fn run_region(
     plane: PlaneArg,
     ocp: OcpArg,
-    sim: SimKind,
-    grid: u64,
+    settings: RegionSettings,
     out: PathBuf,
     json: bool,
     shard: Option<&str>,
     progress: bool,
 ) -> Res {
     use quadruped::cli::region::{region, region_shard, RegionOptions};
-    use quadruped::study::{Plane, RegionSettings, Shard};
+    use quadruped::study::{Plane, Shard};
     let planes = match plane {
         PlaneArg::VxVy => vec![Plane::VxVy],
         PlaneArg::VxWz => vec![Plane::VxWz],
         PlaneArg::Both => Plane::ALL.to_vec(),
     };
-    let settings = RegionSettings { grid: grid as usize, simulator: sim, ..RegionSettings::default() };
+    let grid = settings.grid as u64;
     let opts = RegionOptions { planes, ocps: ocp.kinds(), settings, out: out.clone() };
     if let Some(shard) = shard {
         let file = region_shard(&opts, Shard::parse(shard)?, progress)?;
@@ -414,9 +451,7 @@ fn run_region(
     if json {
         say!("{}", serde_json::to_string(&r.counts)?);
     } else {
-        for c in &r.counts {
-            say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
-        }
+        say_counts(&r.counts, r.success)?;
         for (k, w) in opts.ocps.iter().zip(&r.wall_s) {
             say!("{:<10} {} runs in {w:.1} s", k.name(), grid * grid * opts.planes.len() as u64);
         }
@@ -429,14 +464,21 @@ fn run_region(
     Ok(())
 }
 
+/// One line per count; the strict test's lines as they always were, the original test's saying so.
+fn say_counts(counts: &[quadruped::study::RegionCount], success: Success) -> Res {
+    let test = if success == Success::Original { " (original test: reached the last tick)" } else { "" };
+    for c in counts {
+        say!("{:<10} {}: {} / {} viable{test}", c.ocp, c.plane, c.viable, c.total);
+    }
+    Ok(())
+}
+
 fn run_region_merge(parts: &[PathBuf], out: PathBuf, json: bool) -> Res {
     let r = quadruped::cli::region::region_merge(parts, &out)?;
     if json {
         say!("{}", serde_json::to_string(&r.counts)?);
     } else {
-        for c in &r.counts {
-            say!("{:<10} {}: {} / {} viable", c.ocp, c.plane, c.viable, c.total);
-        }
+        say_counts(&r.counts, r.success)?;
         let files = r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>();
         say!("files: {}", files.join(", "));
     }

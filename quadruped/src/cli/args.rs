@@ -6,6 +6,7 @@
 //! [-2.7, 2.7] rad/s, `study::Plane::ranges`): a command a little beyond the largest one swept is
 //! still accepted, to see the robot fail; one far beyond is a typo.
 
+use crate::study::Ramp;
 use clap::builder::TypedValueParser;
 use std::fmt;
 
@@ -36,6 +37,9 @@ pub const PUSH_DURATION: Bounds = Bounds { lo: 0.0, hi: 1.0, lo_open: true, unit
 pub const TRIALS: Count = Count { lo: 1, hi: 1_000_000 };
 /// Points per axis of a region grid (the original: 29).
 pub const GRID: Count = Count { lo: 2, hi: 201 };
+/// Linear acceleration of a region sweep's ramp (m/s²): from 20 s to |vx| = 1 m/s down to the
+/// shortest ramp (0.1 s) at 10 m/s²; the original's is 0.1, the default 0.5.
+pub const RAMP_ACCELERATION: Bounds = Bounds { lo: 0.05, hi: 10.0, lo_open: false, unit: "m/s²" };
 
 impl fmt::Display for Bounds {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -173,6 +177,16 @@ pub enum ArgError {
         /// What was given.
         got: String,
     },
+    /// Neither a named ramp nor a number.
+    #[error("{option} must be default, original or an acceleration within {bounds}, got '{got}'")]
+    NotARamp {
+        /// The option.
+        option: String,
+        /// The range of the acceleration.
+        bounds: Bounds,
+        /// What was given.
+        got: String,
+    },
     /// A count outside its range.
     #[error("{option} must be within {count}, got {got}")]
     CountOutOfRange {
@@ -247,5 +261,78 @@ impl TypedValueParser for Whole {
         value: &std::ffi::OsStr,
     ) -> Result<u64, clap::Error> {
         self.0.parse(&option_name(arg), &value.to_string_lossy()).map_err(|e| usage_error(cmd, &e))
+    }
+}
+
+/// The clap parser of a region sweep's ramp: `default`, `original` (the original's, from 0.96 s at
+/// 0.1 m/s² and 0.4 rad/s²) or a linear acceleration within [`RAMP_ACCELERATION`] (m/s², the yaw
+/// rate's at 2.7 times it, from 0.5 s: [`Ramp::Linear`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RampArg;
+
+impl RampArg {
+    /// `text` as a ramp, or the error naming `option`.
+    pub fn parse(option: &str, text: &str) -> Result<Ramp, ArgError> {
+        let named = |t: &str| matches!(t, "default" | "original");
+        let word = text.trim();
+        if !named(word) {
+            let not_a_ramp =
+                || ArgError::NotARamp { option: option.to_string(), bounds: RAMP_ACCELERATION, got: text.to_string() };
+            let a = word.parse::<f64>().map_err(|_| not_a_ramp())?;
+            RAMP_ACCELERATION.check(option, a, text)?;
+        }
+        // a named ramp, or an acceleration within the range (finite and positive)
+        Ramp::parse(word).ok_or_else(|| ArgError::NotARamp {
+            option: option.to_string(),
+            bounds: RAMP_ACCELERATION,
+            got: text.to_string(),
+        })
+    }
+
+    /// The option's help.
+    pub fn help() -> String {
+        format!(
+            "Ramp of the commands: default (from 0.5 s at 0.5 m/s² and 1.35 rad/s²), original (the original's: \
+             from 0.96 s at 0.1 m/s² and 0.4 rad/s², runs of up to 13 s, each ending when the original's did) \
+             or a linear acceleration within {RAMP_ACCELERATION} (the yaw rate's 2.7 times it, from 0.5 s)"
+        )
+    }
+}
+
+impl TypedValueParser for RampArg {
+    type Value = Ramp;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Ramp, clap::Error> {
+        Self::parse(&option_name(arg), &value.to_string_lossy()).map_err(|e| usage_error(cmd, &e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ramp_is_named_or_an_acceleration_within_its_range() {
+        assert_eq!(RampArg::parse("--ramp", "original"), Ok(Ramp::Original));
+        assert_eq!(RampArg::parse("--ramp", "default"), Ok(Ramp::Default));
+        assert_eq!(RampArg::parse("--ramp", " 0.25"), Ok(Ramp::Linear(0.25)));
+        assert_eq!(RampArg::parse("--ramp", "0.5"), Ok(Ramp::Default));
+        let msg = |t: &str| RampArg::parse("--ramp", t).unwrap_err().to_string();
+        assert_eq!(
+            msg("fast"),
+            "--ramp must be default, original or an acceleration within [0.05, 10] m/s², got 'fast'"
+        );
+        assert_eq!(msg("0"), "--ramp must be within [0.05, 10] m/s², got 0");
+        assert_eq!(msg("-1"), "--ramp must be within [0.05, 10] m/s², got -1");
+        assert_eq!(msg("nan"), "--ramp must be a finite number within [0.05, 10] m/s², got nan");
+        assert_eq!(
+            msg("Original"),
+            "--ramp must be default, original or an acceleration within [0.05, 10] m/s², got 'Original'"
+        );
     }
 }

@@ -6,7 +6,7 @@ use super::study_plots::region_plot;
 use crate::mpc::OcpKind;
 use crate::study::{
     count, merge_parts, part_text, run_region, run_shard, to_csv, Plane, RegionCell, RegionCount, RegionSettings,
-    Shard, SweepSpec,
+    Shard, Success, SweepSpec,
 };
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,7 +18,7 @@ pub struct RegionOptions {
     pub planes: Vec<Plane>,
     /// The OCPs.
     pub ocps: Vec<OcpKind>,
-    /// Grid, ramp and tolerances.
+    /// Grid, ramp, success test, tolerances and simulator.
     pub settings: RegionSettings,
     /// Output folder (created if missing).
     pub out: PathBuf,
@@ -34,8 +34,10 @@ pub fn region_files(planes: &[Plane]) -> Vec<String> {
 pub struct RegionOutcome {
     /// Every cell, by plane, OCP, `i`, `j`.
     pub cells: Vec<RegionCell>,
-    /// Viable counts per plane and OCP.
+    /// Viable counts per plane and OCP, under the success test `success`.
     pub counts: Vec<RegionCount>,
+    /// The sweep's success test.
+    pub success: Success,
     /// Wall time (s) of each OCP's sweep (all its planes), in the order of the options.
     pub wall_s: Vec<f64>,
     /// The files written, per plane its CSV then its PNG.
@@ -72,7 +74,7 @@ pub fn region(opts: &RegionOptions, progress: bool) -> Result<RegionOutcome, Box
     let spec = SweepSpec { ocps: opts.ocps.clone(), planes: opts.planes.clone(), settings: opts.settings.clone() };
     let counts = write_planes(&mut out, &spec, &cells)?;
     let files = out.commit()?;
-    Ok(RegionOutcome { cells, counts, wall_s, files })
+    Ok(RegionOutcome { cells, counts, success: opts.settings.success, wall_s, files })
 }
 
 /// Writes `region_<plane>.csv` and `.png` of every plane of `spec` from `cells` (in the sweep's
@@ -124,5 +126,5 @@ pub fn region_merge(parts: &[PathBuf], dir: &Path) -> Result<RegionOutcome, Box<
     let mut out = Outputs::prepare(dir, &names.iter().map(String::as_str).collect::<Vec<_>>())?;
     let counts = write_planes(&mut out, &spec, &cells)?;
     let files = out.commit()?;
-    Ok(RegionOutcome { cells, counts, wall_s: Vec::new(), files })
+    Ok(RegionOutcome { cells, counts, success: spec.settings.success, wall_s: Vec::new(), files })
 }

@@ -8,7 +8,7 @@ use super::region::{region, region_files, RegionOptions};
 use crate::mpc::OcpKind;
 use crate::sim::{SimKind, MUJOCO_MISSING};
 use crate::study::bench_ocp;
-use crate::study::{render_report, PerturbSettings, Plane, RegionSettings, StudyResults};
+use crate::study::{render_report, PerturbSettings, Plane, Ramp, RegionSettings, StudyResults, Success};
 use std::path::PathBuf;
 
 /// What `study` runs.
@@ -20,6 +20,11 @@ pub struct StudyOptions {
     pub quick: bool,
     /// The simulator of the closed-loop runs (regions and pushes).
     pub sim: SimKind,
+    /// The success test of the region figures and the CSVs' `viable` column (the report counts
+    /// both tests on the same runs).
+    pub success: Success,
+    /// The ramp of the region sweeps' commands.
+    pub ramp: Ramp,
 }
 
 /// Runs everything and writes `report.md` (atomically, last, so an interrupted study leaves the
@@ -44,7 +49,7 @@ pub fn study(opts: &StudyOptions, progress: bool) -> Result<StudyResults, Box<dy
     let bench = ocps.iter().map(|&k| bench_ocp(k, trials)).collect::<Result<Vec<_>, _>>()?;
     say("QP comparison");
     let qp = crate::baseline::compare_with_ddp(0.3)?;
-    let mut settings = RegionSettings::default();
+    let mut settings = RegionSettings { success: opts.success, ..RegionSettings::default() }.with_ramp(opts.ramp);
     let mut perturb = PerturbSettings::default();
     (settings.simulator, perturb.simulator) = (opts.sim, opts.sim);
     if opts.quick {
