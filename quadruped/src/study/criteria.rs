@@ -5,9 +5,13 @@
 //! ramped each command from tick 960 (0.96 s) at 0.1 m/s² and 0.4 rad/s² (`β = max(|V|·10000, 100)`
 //! ticks for vx, vy, `max(|ω|·2500, 100)` for ωz: [`RampParams::default`]), ran the simulation for
 //! `max(|vx|·10000, |vy|·10000, |ωz|·2500) + 3000` ticks of 1 ms (`|V|` rounded to 0.1 and the
-//! total to whole seconds), and counted a run as a success when its loop reached the last tick:
-//! the loop ended early only when the centre of mass became NaN or the controller reported an
-//! error, and the velocity reached was never checked.
+//! total to whole seconds), and counted a run as a success when its loop reached the last tick.
+//! The velocity reached was never checked, and the loop ended early only when the centre of mass
+//! became NaN: its `break` on a controller error (NaN feed-forward torques) left only the inner
+//! loop of the tick's PD step, so that tick was not simulated and the run went on. Here a fall or
+//! a controller failure ends the run; [`Success::Original`] counts the runs that neither fell nor
+//! failed, which is stricter than the original's loop, which also counted runs that fell without
+//! crashing the simulation.
 
 use super::region::{Plane, RegionCell, RegionSettings};
 use crate::closed_loop::SETTLING_TIME;
@@ -24,7 +28,8 @@ pub enum Success {
     #[default]
     Strict,
     /// The original code's test: the run reached its last tick (the robot did not fall and the
-    /// controller did not fail); the velocity is not checked.
+    /// controller did not fail); the velocity is not checked. (The original's loop did not stop at
+    /// a fall: see the module's documentation.)
     Original,
 }
 

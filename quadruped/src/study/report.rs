@@ -252,7 +252,8 @@ fn regions(s: &mut String, region: &RegionSettings, ocps: &[OcpKind], cells: &[R
     };
     let like = match ramp {
         Ramp::Original => "the same test and the same ramp, so the \"original test\" columns compare like with like \
-                           (the simulators differ)"
+                           (but for the simulators, and the original's loop did not stop at a fall: \
+                           docs/results.md)"
             .to_string(),
         _ => format!(
             "the original test under the original's ramp: compare them with the \"original test\" columns of \
