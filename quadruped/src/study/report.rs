@@ -181,7 +181,7 @@ fn regions(s: &mut String, region: &RegionSettings, ocps: &[OcpKind], cells: &[R
     let p = ramp.params();
     let (a, w) = ramp.accelerations();
     let ramp_note = match ramp {
-        Ramp::Original => "as in the original".to_string(),
+        Ramp::Original => "10 s to reach |vx| = 1 m/s".to_string(),
         _ => format!(
             "{:.0}× the original's 0.1 m/s², which needs 10 s to reach |vx| = 1; `study --ramp original` runs the \
              original's",
@@ -191,8 +191,9 @@ fn regions(s: &mut String, region: &RegionSettings, ocps: &[OcpKind], cells: &[R
     let _ = writeln!(
         s,
         "Trot (period 0.32 s), {g}×{g} commands per plane: vx, vy ∈ [−1, 1] m/s, ωz ∈ [−2.7, 2.7] rad/s. The \
-         command follows {}: from {:.2} s at {:.2} m/s² and {:.2} rad/s² ({ramp_note}). Each run ends {:.1} s of \
-         settling and a steady window of {:.2} s after its ramp. Two success tests judge the same runs:\n",
+         command follows {}: from {:.2} s at {:.2} m/s² and {:.2} rad/s² ({ramp_note}). After its ramp each run \
+         goes on for {:.1} s of settling and a steady window of {:.2} s, then ends. Two success tests judge the \
+         same runs:\n",
         ramp.describe(),
         p.start_time,
         a,
@@ -364,10 +365,10 @@ mod tests {
         let s = sweep(&original);
         assert!(s.contains("| footstep | 6 / 9 | 6 / 9 | 8 / 9 | 8 / 9 |"), "{s}");
         assert!(
-            s.contains("the original's ramp: from 0.96 s at 0.10 m/s² and 0.40 rad/s² (as in the original)"),
+            s.contains("the original's ramp: from 0.96 s at 0.10 m/s² and 0.40 rad/s² (10 s to reach |vx| = 1 m/s)"),
             "{s}"
         );
-        assert!(s.contains("a steady window of 1.54 s"), "{s}");
+        assert!(s.contains("a steady window of 1.54 s, then ends"), "{s}");
         assert!(s.contains("follow the **original** test"), "{s}");
         assert!(s.contains("compare like with like"), "{s}");
         assert_eq!(region_flags(&original), " --ramp original --success original");
