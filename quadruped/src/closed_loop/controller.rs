@@ -7,7 +7,7 @@ use super::gait_clock::GaitClock;
 use super::metrics::Timings;
 use super::state::centroidal_state;
 use super::velocity_integral::VelocityIntegral;
-use crate::mpc::{footholds_from_plan, Mpc, MpcInput};
+use crate::mpc::{footholds_from_plan_into, Mpc, MpcInput, MpcOutput};
 use crate::planning::{
     Foot, FootstepInput, FootstepPlanner, Gait, ReferenceParams, ReferenceTrajectory, VelocityCommand,
 };
@@ -73,6 +73,10 @@ pub struct LocomotionController {
     planner: FootstepPlanner,
     references: ReferenceTrajectory,
     mpc: Mpc,
+    /// The last cycle's output, rewritten in place by the next ([`Mpc::solve_into`]).
+    mpc_out: Option<MpcOutput>,
+    /// Per-node footholds of the MPC's input, `n + 1` entries, rewritten each cycle.
+    footholds: Vec<[[f64; 2]; 4]>,
     swings: SwingFeet,
     wbc: WholeBodyController,
     /// Control period (s) and MPC period in ticks.
@@ -123,6 +127,8 @@ impl LocomotionController {
             planner,
             references,
             mpc,
+            mpc_out: None,
+            footholds: Vec::with_capacity(n + 1),
             swings,
             wbc,
             period,
@@ -210,7 +216,7 @@ impl LocomotionController {
             },
         )?;
         let n = self.mpc.settings().nodes;
-        let footholds = footholds_from_plan(&plan, n, &feet_l);
+        footholds_from_plan_into(&plan, n, &feet_l, &mut self.footholds);
         // a foot already flying continues its swing trajectory: its velocity and acceleration
         // (real time) in L, for the Δt OCP's speed penalty; zero for one lifting off now
         let swing_ref = self.swings.references();
@@ -223,15 +229,22 @@ impl LocomotionController {
         let foot_acceleration =
             std::array::from_fn(|i| if flying(i) { in_l(swing_ref[i].acceleration) } else { [0.0; 2] });
         let t0 = Instant::now();
-        let out = self.mpc.solve(&MpcInput {
+        let input = MpcInput {
             state,
             feet: feet_l,
             foot_velocity,
             foot_acceleration,
             gait: &self.gait,
             references: self.references.states(),
-            footholds: &footholds,
-        })?;
+            footholds: &self.footholds,
+        };
+        let out = match &mut self.mpc_out {
+            Some(out) => {
+                self.mpc.solve_into(&input, out)?;
+                out
+            }
+            None => self.mpc_out.insert(self.mpc.solve(&input)?),
+        };
         self.timings.add_mpc(t0.elapsed().as_secs_f64() * 1e3);
         if let Some(d) = out.phase_dt {
             self.clock.retime(self.timing_gain, dt, d);

@@ -375,30 +375,49 @@ impl Mpc {
         })
     }
 
-    /// One MPC cycle.
+    /// One MPC cycle. Allocates its output; [`Self::solve_into`] reuses one.
     pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, OcpError> {
+        let mut out = MpcOutput {
+            forces: [0.0; 12],
+            status: SolveStatus::MaxIterations,
+            iterations: 0,
+            cost: f64::NAN,
+            force_plan: Vec::with_capacity(self.settings.nodes),
+            predicted: Vec::with_capacity(self.settings.nodes + 1),
+            footholds: [[0.0; 2]; 4],
+            phase_dt: None,
+            phase_dts: Vec::with_capacity(self.settings.nodes),
+            solve_ms: 0.0,
+            shifted: false,
+        };
+        self.solve_into(input, &mut out)?;
+        Ok(out)
+    }
+
+    /// One MPC cycle, written into `out` (the output of an earlier cycle): no allocation once the
+    /// horizon's node shapes have been seen and `out`'s lists have held a horizon's worth.
+    pub fn solve_into(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), OcpError> {
         let t0 = Instant::now();
         let shifted = self.prepare(input)?;
         let iterations = self.settings.iterations;
         let (solver, xs, us) = self.prepared().expect("prepared above");
         let status = solver.solve(SolveArgs::from_guess(xs, us).max_iter(iterations))?;
         let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let mut out = self.output(input, status, solve_ms);
+        self.write_output(input, status, solve_ms, out);
         out.shifted = shifted;
-        Ok(out)
+        Ok(())
     }
 
-    fn output(&self, input: &MpcInput, status: SolveStatus, solve_ms: f64) -> MpcOutput {
+    fn write_output(&self, input: &MpcInput, status: SolveStatus, solve_ms: f64, out: &mut MpcOutput) {
         let sl = state_layout(self.settings.kind);
         let h = self.horizon.as_ref().expect("solved");
         let (xs, us) = (h.solver.xs(), h.solver.us());
         let layout = &self.layout;
-        let n = self.settings.nodes;
         let first_force = layout.iter().position(|n| matches!(n, NodeKind::Force(_))).unwrap_or(0);
-        let mut forces = [0.0; 12];
-        forces.copy_from_slice(us[first_force].as_slice());
-        let mut predicted = Vec::with_capacity(n + 1);
-        let mut force_plan = Vec::with_capacity(n);
+        out.forces.copy_from_slice(us[first_force].as_slice());
+        let (predicted, force_plan) = (&mut out.predicted, &mut out.force_plan);
+        predicted.clear();
+        force_plan.clear();
         for (j, node) in layout.iter().enumerate() {
             if matches!(node, NodeKind::Force(_)) {
                 let mut x = [0.0; 12];
@@ -412,7 +431,8 @@ impl Mpc {
         let mut x = [0.0; 12];
         x.copy_from_slice(&xs[layout.len()].as_slice()[sl.base()]);
         predicted.push(x);
-        let mut footholds = input.footholds[0];
+        let footholds = &mut out.footholds;
+        *footholds = input.footholds[0];
         for i in 0..4 {
             if let Some(c) = sl.foothold(i) {
                 // the foothold held after the first step node moving this foot, else the current one
@@ -421,27 +441,19 @@ impl Mpc {
                 footholds[i].copy_from_slice(&y.as_slice()[c]);
             }
         }
-        let phase_dt = sl.dt().map(|dti| {
+        out.phase_dt = sl.dt().map(|dti| {
             let after = layout.iter().position(|nd| matches!(nd, NodeKind::Time(1))).map(|j| j + 1).unwrap_or(0);
             xs[after][dti]
         });
-        let phase_dts = layout
-            .iter()
-            .enumerate()
-            .filter_map(|(j, nd)| if let NodeKind::Time(k) = nd { Some((*k, us[j][0])) } else { None })
-            .collect();
-        MpcOutput {
-            forces,
-            status,
-            iterations: h.solver.iterations(),
-            cost: h.solver.cost(),
-            force_plan,
-            predicted,
-            footholds,
-            phase_dt,
-            phase_dts,
-            solve_ms,
-            shifted: false,
-        }
+        out.phase_dts.clear();
+        out.phase_dts.extend(layout.iter().enumerate().filter_map(|(j, nd)| {
+            if let NodeKind::Time(k) = nd {
+                Some((*k, us[j][0]))
+            } else {
+                None
+            }
+        }));
+        (out.status, out.iterations, out.cost, out.solve_ms) =
+            (status, h.solver.iterations(), h.solver.cost(), solve_ms);
     }
 }

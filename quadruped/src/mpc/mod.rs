@@ -17,7 +17,7 @@ mod settings;
 mod solver_shapes;
 
 pub use controller::{Mpc, MpcInput, MpcOutput, PreparedCycle};
-pub use footholds::footholds_from_plan;
+pub use footholds::{footholds_from_plan, footholds_from_plan_into};
 pub use layout::{horizon_layout, horizon_layout_into, NodeKind};
 pub use scenario::{Scenario, ScenarioError, NOMINAL_FEET};
 pub use settings::{MpcSettings, OcpKind};
