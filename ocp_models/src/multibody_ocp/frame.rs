@@ -25,6 +25,28 @@ fn data_with_scratch(nr: usize, state: &Arc<dyn StateManifold>, nu: usize) -> Re
     d
 }
 
+/// The accessors every frame residual shares: the state, `nr` rows, the target's control count,
+/// a general state Jacobian and a zero control Jacobian, data with a frame scratch.
+macro_rules! frame_target_accessors {
+    ($nr:expr) => {
+        fn state(&self) -> &Arc<dyn StateManifold> {
+            &self.target.state
+        }
+        fn nr(&self) -> usize {
+            $nr
+        }
+        fn nu(&self) -> usize {
+            self.target.nu
+        }
+        fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
+            [JacobianBlock::General, JacobianBlock::Zero]
+        }
+        fn create_data(&self) -> ResidualData {
+            data_with_scratch($nr, &self.target.state, self.target.nu)
+        }
+    };
+}
+
 /// `r = log6(M_ref⁻¹ · oM_f)` (6), the placement error of frame `f` in its own axes, with
 /// `Rx = [Jlog6(M_ref⁻¹ oM_f) · J_f,local, 0]` and `Ru = 0`.
 #[derive(Clone, Debug)]
@@ -45,21 +67,7 @@ impl FramePlacementResidual {
 }
 
 impl MultibodyResidual for FramePlacementResidual {
-    fn state(&self) -> &Arc<dyn StateManifold> {
-        &self.target.state
-    }
-    fn nr(&self) -> usize {
-        6
-    }
-    fn nu(&self) -> usize {
-        self.target.nu
-    }
-    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
-        [JacobianBlock::General, JacobianBlock::Zero]
-    }
-    fn create_data(&self) -> ResidualData {
-        data_with_scratch(6, &self.target.state, self.target.nu)
-    }
+    frame_target_accessors!(6);
     fn calc(&self, data: &mut ResidualData, point: &MultibodyPoint, _x: &[f64], _u: &[f64]) {
         let err = self.reference.inv_compose(&point.data.o_m_f[self.target.frame]);
         data.r.as_mut_slice().copy_from_slice(log6(&err).to_vector6().as_slice());
@@ -100,21 +108,7 @@ impl FrameTranslationResidual {
 }
 
 impl MultibodyResidual for FrameTranslationResidual {
-    fn state(&self) -> &Arc<dyn StateManifold> {
-        &self.target.state
-    }
-    fn nr(&self) -> usize {
-        3
-    }
-    fn nu(&self) -> usize {
-        self.target.nu
-    }
-    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
-        [JacobianBlock::General, JacobianBlock::Zero]
-    }
-    fn create_data(&self) -> ResidualData {
-        data_with_scratch(3, &self.target.state, self.target.nu)
-    }
+    frame_target_accessors!(3);
     fn calc(&self, data: &mut ResidualData, point: &MultibodyPoint, _x: &[f64], _u: &[f64]) {
         let p = point.data.o_m_f[self.target.frame].translation - self.reference;
         data.r.as_mut_slice().copy_from_slice(p.as_slice());
@@ -153,23 +147,9 @@ impl FrameVelocityResidual {
 }
 
 impl MultibodyResidual for FrameVelocityResidual {
-    fn state(&self) -> &Arc<dyn StateManifold> {
-        &self.target.state
-    }
-    fn nr(&self) -> usize {
-        6
-    }
-    fn nu(&self) -> usize {
-        self.target.nu
-    }
+    frame_target_accessors!(6);
     fn requirements(&self) -> Requirements {
         Requirements { velocities: true, com: false }
-    }
-    fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
-        [JacobianBlock::General, JacobianBlock::Zero]
-    }
-    fn create_data(&self) -> ResidualData {
-        data_with_scratch(6, &self.target.state, self.target.nu)
     }
     fn calc(&self, data: &mut ResidualData, point: &MultibodyPoint, _x: &[f64], _u: &[f64]) {
         let model = &*self.target.model;
