@@ -105,20 +105,20 @@ fn null_space_basis_is_orthonormal_and_particular_solution_exact() {
     ns.reset(n, m).unwrap();
     let c = DMatrix::<f64>::from_fn(m, n, |_, _| rng.random_range(-1.0..1.0));
     for i in 0..m {
-        ns.row_mut(i).copy_from_slice(c.row(i).transpose().as_slice());
+        ns.set_row(i, c.row(i).transpose().as_slice());
     }
     let e: Vec<f64> = (0..m).map(|_| rng.random_range(-1.0..1.0)).collect();
     ns.factor(&e).unwrap();
     assert_eq!(ns.dim(), 12);
     let xp = DVector::from_column_slice(ns.particular());
     assert!((&c * &xp - DVector::from_vec(e)).amax() < 1e-12);
-    let nmat = DMatrix::from_fn(n, 12, |i, k| ns.column(k)[i]);
+    let nmat = DMatrix::from_fn(n, 12, |i, k| ns.basis(i, k));
     assert!((&c * &nmat).amax() < 1e-12);
     assert!((nmat.transpose() * &nmat - DMatrix::identity(12, 12)).amax() < 1e-12);
     // a repeated row is rank deficient
     ns.reset(n, 2).unwrap();
-    ns.row_mut(0).fill(1.0);
-    ns.row_mut(1).fill(1.0);
+    ns.set_row(0, &[1.0; 30]);
+    ns.set_row(1, &[1.0; 30]);
     assert!(matches!(ns.factor(&[0.0, 0.0]), Err(WbcError::RankDeficient { .. })));
 }
 

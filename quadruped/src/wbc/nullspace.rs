@@ -7,6 +7,11 @@
 //!
 //! with `N` orthonormal (`NᵀN = I`) and `C N = 0`. A QP in `x` with these equalities becomes an
 //! inequality-only QP in `z ∈ ℝⁿ⁻ᵐ`.
+//!
+//! Storage is row-major in the long dimension (`Cᵀ` as `n` rows of `m`, `N` as `n` rows of
+//! `n − m`), so that the independent dot products of a Householder step — one per remaining column
+//! of `Cᵀ`, one per basis column — run side by side along a contiguous row. Each of them still sums
+//! its terms in index order, so the results are those of the column-by-column algorithm.
 
 use super::error::WbcError;
 
@@ -17,12 +22,14 @@ pub struct NullSpace {
     m_max: usize,
     n: usize,
     m: usize,
-    /// `Cᵀ` column-major (`= C` row-major); after [`Self::factor`] the Householder vectors below the
-    /// diagonal and `R` above it.
+    /// `Cᵀ` row-major (`n × m`, entry `(i, j) = C[j][i]` at `i·m + j`); after [`Self::factor`] the
+    /// Householder vectors on and below the diagonal and `R` above it.
     a: Vec<f64>,
     rdiag: Vec<f64>,
     beta: Vec<f64>,
-    /// `N` column-major (`n × (n − m)`), column `c` at `c·n ..`.
+    /// The dot products of one Householder step (one per column it updates).
+    dots: Vec<f64>,
+    /// `N` row-major (`n × (n − m)`): entry `(i, c)` at `i·(n − m) + c`.
     basis: Vec<f64>,
     particular: Vec<f64>,
 }
@@ -38,12 +45,14 @@ impl NullSpace {
             a: vec![0.0; n_max * m_max],
             rdiag: vec![0.0; m_max],
             beta: vec![0.0; m_max],
+            dots: vec![0.0; n_max.max(m_max)],
             basis: vec![0.0; n_max * n_max],
             particular: vec![0.0; n_max],
         }
     }
 
-    /// Sets the sizes (`m ≤ n`) and zeroes `C`; rows are then filled with [`Self::row_mut`].
+    /// Sets the sizes (`m ≤ n`) and zeroes `C`; entries are then set with [`Self::set`] or
+    /// [`Self::set_row`].
     pub fn reset(&mut self, n: usize, m: usize) -> Result<(), WbcError> {
         if n > self.n_max || m > self.m_max || m > n {
             return Err(WbcError::WrongSize { what: "equality system (n, m)", expected: self.n_max, got: n.max(m) });
@@ -54,10 +63,17 @@ impl NullSpace {
         Ok(())
     }
 
-    /// Row `i` of `C` (length `n`).
-    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
-        let n = self.n;
-        &mut self.a[i * n..(i + 1) * n]
+    /// `C[row][col] = value` (`row < m`, `col < n`).
+    pub fn set(&mut self, row: usize, col: usize, value: f64) {
+        debug_assert!(row < self.m && col < self.n);
+        self.a[col * self.m + row] = value;
+    }
+
+    /// Row `row` of `C` from `values` (length `n`).
+    pub fn set_row(&mut self, row: usize, values: &[f64]) {
+        for (col, &v) in values.iter().enumerate().take(self.n) {
+            self.set(row, col, v);
+        }
     }
 
     /// Unknowns `n`.
@@ -80,65 +96,79 @@ impl NullSpace {
         }
         let mut rmax = 0.0f64;
         for k in 0..m {
-            let col = k * n;
-            let norm = self.a[col + k..col + n].iter().map(|x| x * x).sum::<f64>().sqrt();
-            let alpha = if self.a[col + k] > 0.0 { -norm } else { norm };
+            let norm = (k..n).map(|i| self.a[i * m + k] * self.a[i * m + k]).sum::<f64>().sqrt();
+            let alpha = if self.a[k * m + k] > 0.0 { -norm } else { norm };
             self.rdiag[k] = alpha;
             if norm == 0.0 || norm <= 1e-10 * rmax {
                 return Err(WbcError::RankDeficient { column: k, pivot: norm });
             }
             rmax = rmax.max(norm);
-            self.a[col + k] -= alpha;
-            let vtv: f64 = self.a[col + k..col + n].iter().map(|x| x * x).sum();
+            self.a[k * m + k] -= alpha;
+            let vtv: f64 = (k..n).map(|i| self.a[i * m + k] * self.a[i * m + k]).sum();
             let beta = 2.0 / vtv;
             self.beta[k] = beta;
-            for j in k + 1..m {
-                let cj = j * n;
-                let mut s = 0.0;
-                for i in k..n {
-                    s += self.a[col + i] * self.a[cj + i];
-                }
-                s *= beta;
-                for i in k..n {
-                    self.a[cj + i] -= s * self.a[col + i];
-                }
-            }
+            // columns j > k: a_j ← a_j − β (v·a_j) v, with v the column k from row k down
+            let dots = &mut self.dots[k + 1..m];
+            reflect_rows(&mut self.a[k * m..n * m], m, k, dots, beta);
         }
-        // R[k][j] (j > k) is stored at a[j·n + k]; forward substitution Rᵀ y = e.
+        // R[k][j] (j > k) is stored at a[k·m + j]; forward substitution Rᵀ y = e.
         let mut xp = std::mem::take(&mut self.particular);
         xp[..n].fill(0.0);
         for k in 0..m {
             let mut s = e[k];
             for i in 0..k {
-                s -= self.a[k * n + i] * xp[i];
+                s -= self.a[i * m + k] * xp[i];
             }
             xp[k] = s / self.rdiag[k];
         }
         self.apply_q(&mut xp[..n]);
         self.particular = xp;
-        let mut basis = std::mem::take(&mut self.basis);
-        for c in 0..n - m {
-            let col = &mut basis[c * n..(c + 1) * n];
-            col.fill(0.0);
-            col[m + c] = 1.0;
-            self.apply_q(col);
-        }
-        self.basis = basis;
+        self.compute_basis();
         Ok(())
+    }
+
+    /// `N = Q [0; I]`: the reflections `H_{m−1}, …, H₀` applied to all basis columns at once.
+    fn compute_basis(&mut self) {
+        let (n, m) = (self.n, self.m);
+        let nz = n - m;
+        let basis = &mut self.basis[..n * nz];
+        basis.fill(0.0);
+        for c in 0..nz {
+            basis[(m + c) * nz + c] = 1.0;
+        }
+        let dots = &mut self.dots[..nz];
+        for k in (0..m).rev() {
+            dots.fill(0.0);
+            for i in k..n {
+                let vi = self.a[i * m + k];
+                for (s, b) in dots.iter_mut().zip(&basis[i * nz..(i + 1) * nz]) {
+                    *s += vi * b;
+                }
+            }
+            let beta = self.beta[k];
+            for s in dots.iter_mut() {
+                *s *= beta;
+            }
+            for i in k..n {
+                let vi = self.a[i * m + k];
+                for (b, s) in basis[i * nz..(i + 1) * nz].iter_mut().zip(dots.iter()) {
+                    *b -= s * vi;
+                }
+            }
+        }
     }
 
     /// `w ← Q w = H₀(H₁(⋯H_{m−1} w))`.
     fn apply_q(&self, w: &mut [f64]) {
-        let n = self.n;
-        for k in (0..self.m).rev() {
-            let v = &self.a[k * n..(k + 1) * n];
+        let (n, m) = (self.n, self.m);
+        for k in (0..m).rev() {
             let mut s = 0.0;
             for i in k..n {
-                s += v[i] * w[i];
+                s += self.a[i * m + k] * w[i];
             }
             s *= self.beta[k];
             for i in k..n {
-                w[i] -= s * v[i];
+                w[i] -= s * self.a[i * m + k];
             }
         }
     }
@@ -148,20 +178,49 @@ impl NullSpace {
         &self.particular[..self.n]
     }
 
-    /// Column `c` of `N` (length `n`).
-    pub fn column(&self, c: usize) -> &[f64] {
-        &self.basis[c * self.n..(c + 1) * self.n]
+    /// Row `i` of `N` (length `n − m`).
+    pub fn basis_row(&self, i: usize) -> &[f64] {
+        let nz = self.dim();
+        &self.basis[i * nz..(i + 1) * nz]
+    }
+
+    /// Entry `(i, c)` of `N`.
+    pub fn basis(&self, i: usize, c: usize) -> f64 {
+        self.basis[i * self.dim() + c]
     }
 
     /// `x = x_p + N z` into `out` (length `n`; `z` of length `n − m`).
     pub fn expand(&self, z: &[f64], out: &mut [f64]) {
         let n = self.n;
         out[..n].copy_from_slice(&self.particular[..n]);
-        for (c, &zc) in z.iter().enumerate().take(self.dim()) {
-            let col = &self.basis[c * n..(c + 1) * n];
-            for i in 0..n {
-                out[i] += zc * col[i];
+        for (i, o) in out[..n].iter_mut().enumerate() {
+            for (zc, b) in z.iter().zip(self.basis_row(i)) {
+                *o += zc * b;
             }
+        }
+    }
+}
+
+/// One Householder step on the rows `k..n` of a row-major `n × m` matrix (`rows` starts at row
+/// `k`): with `v` the column `k` of those rows, every column `j > k` becomes
+/// `a_j − β (v·a_j) v`; `dots` (length `m − k − 1`) receives the dot products, each summed in row
+/// order.
+fn reflect_rows(rows: &mut [f64], m: usize, k: usize, dots: &mut [f64], beta: f64) {
+    dots.fill(0.0);
+    for row in rows.chunks_exact(m) {
+        let vi = row[k];
+        for (s, a) in dots.iter_mut().zip(&row[k + 1..]) {
+            *s += vi * a;
+        }
+    }
+    for s in dots.iter_mut() {
+        *s *= beta;
+    }
+    for row in rows.chunks_exact_mut(m) {
+        let (head, tail) = row.split_at_mut(k + 1);
+        let vi = head[k];
+        for (a, s) in tail.iter_mut().zip(dots.iter()) {
+            *a -= s * vi;
         }
     }
 }

@@ -110,6 +110,7 @@ pub struct InverseDynamicsQp {
     rho: Vec<f64>,
     h: Vec<f64>,
     g: Vec<f64>,
+    ntxp: Vec<f64>,
     cz: Vec<f64>,
     dz: Vec<f64>,
     solver: DenseQp,
@@ -148,6 +149,7 @@ impl InverseDynamicsQp {
             rho: vec![0.0; MAX_TASK_ROWS],
             h: vec![0.0; nz * nz],
             g: vec![0.0; nz],
+            ntxp: vec![0.0; nz],
             cz: vec![0.0; m_max * nz],
             dz: vec![0.0; m_max],
             solver: DenseQp::new(nz, m_max),
@@ -284,27 +286,25 @@ impl InverseDynamicsQp {
         let meq = 6 + 3 * nc;
         self.ns.reset(nx, meq)?;
         for r in 0..6 {
-            let row = self.ns.row_mut(r);
             for c in 0..nv {
-                row[c] = self.mass[(r, c)];
+                self.ns.set(r, c, self.mass[(r, c)]);
             }
             for k in 0..3 * nc {
-                row[nv + k] = -self.jc[(k, r)];
+                self.ns.set(r, nv + k, -self.jc[(k, r)]);
             }
             self.eq_rhs[r] = -self.nle[r];
         }
         for k in 0..3 * nc {
-            let row = self.ns.row_mut(6 + k);
             for c in 0..nv {
-                row[c] = self.jc[(k, c)];
+                self.ns.set(6 + k, c, self.jc[(k, c)]);
             }
             self.eq_rhs[6 + k] = self.contact_acc[k / 3][k % 3];
         }
         self.ns.factor(&self.eq_rhs[..meq])?;
         let nz = self.ns.dim();
         let xp = self.ns.particular();
-        // W = R N and ρ = R x_p − r over each row's non-zeros (most task rows are sparse)
-        let basis = |c: usize, k: usize| self.ns.column(c)[k];
+        // W = R N and ρ = R x_p − r over each row's non-zeros (most task rows are sparse); the
+        // entries of a row of W are summed side by side, each in the order of the non-zeros
         for i in 0..self.n_rows {
             let row = &self.rows[i * nx_max..i * nx_max + nx];
             let idx = &mut self.nonzeros[i * nx_max..(i + 1) * nx_max];
@@ -318,8 +318,13 @@ impl InverseDynamicsQp {
             self.nnz[i] = n;
             let idx = &idx[..n];
             self.rho[i] = idx.iter().map(|&k| row[k] * xp[k]).sum::<f64>() - self.rhs[i];
-            for c in 0..nz {
-                self.w[i * nz + c] = idx.iter().map(|&k| row[k] * basis(c, k)).sum();
+            let wi = &mut self.w[i * nz..(i + 1) * nz];
+            wi.fill(-0.0);
+            for &k in idx {
+                let rk = row[k];
+                for (w, b) in wi.iter_mut().zip(self.ns.basis_row(k)) {
+                    *w += rk * b;
+                }
             }
         }
         // H = WᵀW + εI (upper triangle by rank-one row updates, then mirrored), g = Wᵀρ + ε Nᵀx_p
@@ -340,13 +345,20 @@ impl InverseDynamicsQp {
                 self.g[a] += wa * self.rho[i];
             }
         }
+        // Nᵀx_p, each entry summed in row order
+        let ntxp = &mut self.ntxp[..nz];
+        ntxp.fill(-0.0);
+        for (i, &xi) in xp.iter().enumerate() {
+            for (t, b) in ntxp.iter_mut().zip(self.ns.basis_row(i)) {
+                *t += b * xi;
+            }
+        }
         for a in 0..nz {
             self.h[a * nz + a] += eps;
             for b in a + 1..nz {
                 self.h[b * nz + a] = self.h[a * nz + b];
             }
-            let col = self.ns.column(a);
-            self.g[a] += eps * col.iter().zip(xp).map(|(a, b)| a * b).sum::<f64>();
+            self.g[a] += eps * ntxp[a];
         }
         // Inequalities on the forces: rows c_fᵀ f ≥ b, mapped to z.
         let mut m = 0;
@@ -362,10 +374,10 @@ impl InverseDynamicsQp {
                 ([0.0, 1.0, mu], 0.0),
             ];
             let o = nv + 3 * slot;
+            let (n0, n1, n2) = (self.ns.basis_row(o), self.ns.basis_row(o + 1), self.ns.basis_row(o + 2));
             for (cf, b) in rows {
                 for c in 0..nz {
-                    let col = self.ns.column(c);
-                    self.cz[m * nz + c] = cf[0] * col[o] + cf[1] * col[o + 1] + cf[2] * col[o + 2];
+                    self.cz[m * nz + c] = cf[0] * n0[c] + cf[1] * n1[c] + cf[2] * n2[c];
                 }
                 self.dz[m] = b - (cf[0] * xp[o] + cf[1] * xp[o + 1] + cf[2] * xp[o + 2]);
                 m += 1;
