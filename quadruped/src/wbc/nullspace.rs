@@ -10,8 +10,8 @@
 //!
 //! Storage is row-major in the long dimension (`Cᵀ` as `n` rows of `m`, `N` as `n` rows of
 //! `n − m`), so that the independent dot products of a Householder step — one per remaining column
-//! of `Cᵀ`, one per basis column — run side by side along a contiguous row. Each of them still sums
-//! its terms in index order, so the results are those of the column-by-column algorithm.
+//! of `Cᵀ`, one per basis column — run four at a time along contiguous rows. Each of them still
+//! sums its terms in index order, so the results are those of the column-by-column algorithm.
 
 use super::error::WbcError;
 
@@ -27,8 +27,8 @@ pub struct NullSpace {
     a: Vec<f64>,
     rdiag: Vec<f64>,
     beta: Vec<f64>,
-    /// The dot products of one Householder step (one per column it updates).
-    dots: Vec<f64>,
+    /// The Householder vector of the current step (rows `k..n` of column `k`).
+    v: Vec<f64>,
     /// `N` row-major (`n × (n − m)`): entry `(i, c)` at `i·(n − m) + c`.
     basis: Vec<f64>,
     particular: Vec<f64>,
@@ -45,7 +45,7 @@ impl NullSpace {
             a: vec![0.0; n_max * m_max],
             rdiag: vec![0.0; m_max],
             beta: vec![0.0; m_max],
-            dots: vec![0.0; n_max.max(m_max)],
+            v: vec![0.0; n_max],
             basis: vec![0.0; n_max * n_max],
             particular: vec![0.0; n_max],
         }
@@ -108,8 +108,11 @@ impl NullSpace {
             let beta = 2.0 / vtv;
             self.beta[k] = beta;
             // columns j > k: a_j ← a_j − β (v·a_j) v, with v the column k from row k down
-            let dots = &mut self.dots[k + 1..m];
-            reflect_rows(&mut self.a[k * m..n * m], m, k, dots, beta);
+            let v = &mut self.v[..n - k];
+            for (vi, i) in v.iter_mut().zip(k..n) {
+                *vi = self.a[i * m + k];
+            }
+            reflect(v, beta, &mut self.a[k * m..n * m], m, k + 1..m);
         }
         // R[k][j] (j > k) is stored at a[k·m + j]; forward substitution Rᵀ y = e.
         let mut xp = std::mem::take(&mut self.particular);
@@ -136,25 +139,12 @@ impl NullSpace {
         for c in 0..nz {
             basis[(m + c) * nz + c] = 1.0;
         }
-        let dots = &mut self.dots[..nz];
         for k in (0..m).rev() {
-            dots.fill(0.0);
-            for i in k..n {
-                let vi = self.a[i * m + k];
-                for (s, b) in dots.iter_mut().zip(&basis[i * nz..(i + 1) * nz]) {
-                    *s += vi * b;
-                }
+            let v = &mut self.v[..n - k];
+            for (vi, i) in v.iter_mut().zip(k..n) {
+                *vi = self.a[i * m + k];
             }
-            let beta = self.beta[k];
-            for s in dots.iter_mut() {
-                *s *= beta;
-            }
-            for i in k..n {
-                let vi = self.a[i * m + k];
-                for (b, s) in basis[i * nz..(i + 1) * nz].iter_mut().zip(dots.iter()) {
-                    *b -= s * vi;
-                }
-            }
+            reflect(v, self.beta[k], &mut basis[k * nz..], nz, 0..nz);
         }
     }
 
@@ -201,26 +191,40 @@ impl NullSpace {
     }
 }
 
-/// One Householder step on the rows `k..n` of a row-major `n × m` matrix (`rows` starts at row
-/// `k`): with `v` the column `k` of those rows, every column `j > k` becomes
-/// `a_j − β (v·a_j) v`; `dots` (length `m − k − 1`) receives the dot products, each summed in row
-/// order.
-fn reflect_rows(rows: &mut [f64], m: usize, k: usize, dots: &mut [f64], beta: f64) {
-    dots.fill(0.0);
-    for row in rows.chunks_exact(m) {
-        let vi = row[k];
-        for (s, a) in dots.iter_mut().zip(&row[k + 1..]) {
-            *s += vi * a;
+/// One Householder reflection `y_c ← y_c − β (v·y_c) v` of the columns `cols` of the row-major
+/// block `y` (row `i` of the block at `i·stride`, one row per entry of `v`). The columns go four
+/// at a time with their dot products in registers; each dot product is summed in row order from
+/// `0`, as a column-by-column loop would.
+fn reflect(v: &[f64], beta: f64, y: &mut [f64], stride: usize, cols: std::ops::Range<usize>) {
+    let mut c = cols.start;
+    while c < cols.end {
+        match cols.end - c {
+            1 => reflect_tile::<1>(v, beta, y, stride, c),
+            2 => reflect_tile::<2>(v, beta, y, stride, c),
+            3 => reflect_tile::<3>(v, beta, y, stride, c),
+            _ => reflect_tile::<4>(v, beta, y, stride, c),
+        }
+        c += 4;
+    }
+}
+
+/// [`reflect`] on the `W` columns from `c`.
+#[inline(always)]
+fn reflect_tile<const W: usize>(v: &[f64], beta: f64, y: &mut [f64], stride: usize, c: usize) {
+    let mut s = [0.0f64; W];
+    for (i, &vi) in v.iter().enumerate() {
+        let row = &y[i * stride + c..i * stride + c + W];
+        for w in 0..W {
+            s[w] += vi * row[w];
         }
     }
-    for s in dots.iter_mut() {
-        *s *= beta;
+    for sw in s.iter_mut() {
+        *sw *= beta;
     }
-    for row in rows.chunks_exact_mut(m) {
-        let (head, tail) = row.split_at_mut(k + 1);
-        let vi = head[k];
-        for (a, s) in tail.iter_mut().zip(dots.iter()) {
-            *a -= s * vi;
+    for (i, &vi) in v.iter().enumerate() {
+        let row = &mut y[i * stride + c..i * stride + c + W];
+        for w in 0..W {
+            row[w] -= s[w] * vi;
         }
     }
 }

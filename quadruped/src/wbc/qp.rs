@@ -118,6 +118,34 @@ pub struct InverseDynamicsQp {
     tau: Vec<f64>,
 }
 
+/// Entries `c..c + W` of a row of `W = R N`: `Σ_{k ∈ idx} row[k]·N[k][c + j]`, summed in the order
+/// of `idx` from `−0` (as `Iterator::sum`).
+#[inline(always)]
+fn row_times_basis<const W: usize>(row: &[f64], idx: &[usize], ns: &NullSpace, c: usize, out: &mut [f64]) {
+    let mut s = [-0.0f64; W];
+    for &k in idx {
+        let (rk, b) = (row[k], &ns.basis_row(k)[c..c + W]);
+        for j in 0..W {
+            s[j] += rk * b[j];
+        }
+    }
+    out[c..c + W].copy_from_slice(&s);
+}
+
+/// Entries `b..b + W` of row `a` of `WᵀW` (`W` row-major, `rows × nz`): `Σᵢ W[i][a]·W[i][b + j]`,
+/// summed in row order from `0`.
+#[inline(always)]
+fn gram_tile<const W: usize>(w: &[f64], nz: usize, rows: usize, a: usize, b: usize, h_row: &mut [f64]) {
+    let mut s = [0.0f64; W];
+    for wi in w.chunks_exact(nz).take(rows) {
+        let (wa, wb) = (wi[a], &wi[b..b + W]);
+        for j in 0..W {
+            s[j] += wa * wb[j];
+        }
+    }
+    h_row[b..b + W].copy_from_slice(&s);
+}
+
 impl InverseDynamicsQp {
     /// Allocates all buffers for a floating-base model with `nv > 6` velocities.
     pub fn new(nv: usize) -> Result<Self, WbcError> {
@@ -319,31 +347,34 @@ impl InverseDynamicsQp {
             let idx = &idx[..n];
             self.rho[i] = idx.iter().map(|&k| row[k] * xp[k]).sum::<f64>() - self.rhs[i];
             let wi = &mut self.w[i * nz..(i + 1) * nz];
-            wi.fill(-0.0);
-            for &k in idx {
-                let rk = row[k];
-                for (w, b) in wi.iter_mut().zip(self.ns.basis_row(k)) {
-                    *w += rk * b;
+            for c in (0..nz).step_by(4) {
+                match nz - c {
+                    1 => row_times_basis::<1>(row, idx, &self.ns, c, wi),
+                    2 => row_times_basis::<2>(row, idx, &self.ns, c, wi),
+                    3 => row_times_basis::<3>(row, idx, &self.ns, c, wi),
+                    _ => row_times_basis::<4>(row, idx, &self.ns, c, wi),
                 }
             }
         }
-        // H = WᵀW + εI (upper triangle by rank-one row updates, then mirrored), g = Wᵀρ + ε Nᵀx_p
+        // H = WᵀW + εI (upper triangle, then mirrored), g = Wᵀρ + ε Nᵀx_p; every entry sums its
+        // rows in order (a row whose factor is zero adds an exact zero)
         let eps = self.regularization;
-        self.h[..nz * nz].fill(0.0);
-        self.g[..nz].fill(0.0);
-        for i in 0..self.n_rows {
-            let wi = &self.w[i * nz..(i + 1) * nz];
-            for a in 0..nz {
-                let wa = wi[a];
-                if wa == 0.0 {
-                    continue;
-                }
+        let (w, rows) = (&self.w[..self.n_rows * nz], self.n_rows);
+        for a in 0..nz {
+            for b in (a..nz).step_by(4) {
                 let h_row = &mut self.h[a * nz..(a + 1) * nz];
-                for b in a..nz {
-                    h_row[b] += wa * wi[b];
+                match nz - b {
+                    1 => gram_tile::<1>(w, nz, rows, a, b, h_row),
+                    2 => gram_tile::<2>(w, nz, rows, a, b, h_row),
+                    3 => gram_tile::<3>(w, nz, rows, a, b, h_row),
+                    _ => gram_tile::<4>(w, nz, rows, a, b, h_row),
                 }
-                self.g[a] += wa * self.rho[i];
             }
+            let mut ga = 0.0;
+            for (wi, rho) in w.chunks_exact(nz).zip(&self.rho[..rows]) {
+                ga += wi[a] * rho;
+            }
+            self.g[a] = ga;
         }
         // Nᵀx_p, each entry summed in row order
         let ntxp = &mut self.ntxp[..nz];
