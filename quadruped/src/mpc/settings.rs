@@ -76,9 +76,12 @@ impl MpcSettings {
             // sinks and falls laterally: measured)
             OcpKind::Linear | OcpKind::NonLinear => 10,
             OcpKind::Footstep => 5,
-            // non-smooth speed penalty: under perturbations it needs tens of iterations (the
-            // original ran two stages of up to 100)
-            OcpKind::DtOptim => 30,
+            // non-smooth speed penalty, non-convex in the phase durations: a cycle either
+            // converges within a few iterations or enters a cycle of regularisation shifts at the
+            // time nodes where the cost moves by ~1e-6 relative per iteration; more than 15 only
+            // prolongs those (docs/results.md, "Speed of the sweeps"; the original ran two stages
+            // of up to 100)
+            OcpKind::DtOptim => 15,
         };
         match kind {
             OcpKind::Linear => weights.shoulder = 0.0,
