@@ -22,6 +22,8 @@ import time
 import crocoddyl
 import numpy as np
 
+from sweep_rust import rust_round
+
 CASES = [(4, 2), (8, 4), (12, 12), (20, 12), (21, 6), (30, 10), (36, 12), (48, 16)]
 
 
@@ -76,12 +78,6 @@ def crocoddyl_round(batches):
         out[name] = {"nx": problem.runningModels[0].state.nx, "nu": nu, "T": t,
                      "crocoddyl_us": it - call, "python_call_us": call}
     return out
-
-
-def rust_round(binary, batches):
-    run = subprocess.run([binary, "--json", "--fixed", "--batches", str(batches)],
-                         capture_output=True, text=True, check=True)
-    return {r["case"]: r for r in map(json.loads, run.stdout.split("\n")[:-1])}
 
 
 def main():

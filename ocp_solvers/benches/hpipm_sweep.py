@@ -31,6 +31,8 @@ import tempfile
 
 import numpy as np
 
+from sweep_rust import rust_round
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 HARNESS = os.path.join(HERE, "peer", "hpipm_sweep.c")
 CFLAGS = ["-O3", "-march=native", "-std=c11", "-D_POSIX_C_SOURCE=199309L"]
@@ -138,12 +140,6 @@ def check(binary):
 
 def hpipm_round(binary, batches):
     run = subprocess.run([binary, "--batches", str(batches)], capture_output=True, text=True, check=True)
-    return {r["case"]: r for r in map(json.loads, run.stdout.split("\n")[:-1])}
-
-
-def rust_round(binary, batches):
-    run = subprocess.run([binary, "--json", "--fixed", "--batches", str(batches)],
-                         capture_output=True, text=True, check=True)
     return {r["case"]: r for r in map(json.loads, run.stdout.split("\n")[:-1])}
 
 
