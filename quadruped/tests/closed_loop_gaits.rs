@@ -33,8 +33,9 @@ fn walks_forward_and_in_place(gait: GaitPreset) {
     for ocp in OcpKind::ALL {
         for (vx, duration) in [(0.3, 3.0), (0.0, 2.5)] {
             if (gait, ocp, vx) == (GaitPreset::Bound, OcpKind::DtOptim, 0.3) {
-                // within the joint limits the Δt controller's bound rolls ±0.35 rad and misses
-                // the velocity bar (docs/closed-loop.md, "Joint limits"); it bounds in place
+                // within the joint limits the Δt controller's bound rolls and pitches ±0.3 rad
+                // and misses the velocity bar (docs/closed-loop.md, "Pace and bound"); it bounds
+                // in place
                 continue;
             }
             let m = walk(gait, ocp, vx, duration);
