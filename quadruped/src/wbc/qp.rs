@@ -310,7 +310,6 @@ impl InverseDynamicsQp {
         if let Some(slot) = (0..nc).find(|&s| !self.contact_set[s]) {
             return Err(WbcError::InvalidParameter(format!("contact slot {slot} was not set")));
         }
-        let nx_max = nv + 3 * MAX_CONTACTS;
         let meq = 6 + 3 * nc;
         self.ns.reset(nx, meq)?;
         for r in 0..6 {
@@ -329,6 +328,60 @@ impl InverseDynamicsQp {
             self.eq_rhs[6 + k] = self.contact_acc[k / 3][k % 3];
         }
         self.ns.factor(&self.eq_rhs[..meq])?;
+        let nz = self.ns.dim();
+        self.reduced_cost(nx);
+        let xp = self.ns.particular();
+        // Inequalities on the forces: rows c_fᵀ f ≥ b, mapped to z.
+        let mut m = 0;
+        for slot in 0..nc {
+            let lim = self.limits[slot];
+            let mu = if lim.inscribed { lim.mu / std::f64::consts::SQRT_2 } else { lim.mu };
+            let rows: [([f64; 3], f64); ROWS_PER_CONTACT] = [
+                ([0.0, 0.0, 1.0], lim.f_min),
+                ([0.0, 0.0, -1.0], -lim.f_max),
+                ([-1.0, 0.0, mu], 0.0),
+                ([1.0, 0.0, mu], 0.0),
+                ([0.0, -1.0, mu], 0.0),
+                ([0.0, 1.0, mu], 0.0),
+            ];
+            let o = nv + 3 * slot;
+            let (n0, n1, n2) = (self.ns.basis_row(o), self.ns.basis_row(o + 1), self.ns.basis_row(o + 2));
+            for (cf, b) in rows {
+                for c in 0..nz {
+                    self.cz[m * nz + c] = cf[0] * n0[c] + cf[1] * n1[c] + cf[2] * n2[c];
+                }
+                self.dz[m] = b - (cf[0] * xp[o] + cf[1] * xp[o + 1] + cf[2] * xp[o + 2]);
+                m += 1;
+            }
+        }
+        let report = self.solver.solve(nz, m, &self.h, &self.g, &self.cz, &self.dz)?;
+        let z = &self.solver.solution()[..nz];
+        self.ns.expand(z, &mut self.x);
+        if self.x[..nx].iter().any(|v| !v.is_finite()) {
+            return Err(WbcError::NonFiniteResult("QP solution"));
+        }
+        for j in 0..nv - 6 {
+            let r = 6 + j;
+            let mut s = self.nle[r];
+            for c in 0..nv {
+                s += self.mass[(r, c)] * self.x[c];
+            }
+            for k in 0..3 * nc {
+                s -= self.jc[(k, r)] * self.x[nv + k];
+            }
+            self.tau[j] = s;
+        }
+        Ok(QpReport {
+            objective: report.objective + 0.5 * self.rho[..self.n_rows].iter().map(|r| r * r).sum::<f64>(),
+            ..report
+        })
+    }
+
+    /// The reduced cost `½zᵀHz + gᵀz` on the null space of the last factorisation (see the
+    /// module doc): `W = R N`, `ρ = R x_p − r` over each task row's non-zeros, `H = WᵀW + εI`,
+    /// `g = Wᵀρ + ε Nᵀx_p`.
+    fn reduced_cost(&mut self, nx: usize) {
+        let nx_max = self.nv + 3 * MAX_CONTACTS;
         let nz = self.ns.dim();
         let xp = self.ns.particular();
         // W = R N and ρ = R x_p − r over each row's non-zeros (most task rows are sparse); the
@@ -391,50 +444,6 @@ impl InverseDynamicsQp {
             }
             self.g[a] += eps * ntxp[a];
         }
-        // Inequalities on the forces: rows c_fᵀ f ≥ b, mapped to z.
-        let mut m = 0;
-        for slot in 0..nc {
-            let lim = self.limits[slot];
-            let mu = if lim.inscribed { lim.mu / std::f64::consts::SQRT_2 } else { lim.mu };
-            let rows: [([f64; 3], f64); ROWS_PER_CONTACT] = [
-                ([0.0, 0.0, 1.0], lim.f_min),
-                ([0.0, 0.0, -1.0], -lim.f_max),
-                ([-1.0, 0.0, mu], 0.0),
-                ([1.0, 0.0, mu], 0.0),
-                ([0.0, -1.0, mu], 0.0),
-                ([0.0, 1.0, mu], 0.0),
-            ];
-            let o = nv + 3 * slot;
-            let (n0, n1, n2) = (self.ns.basis_row(o), self.ns.basis_row(o + 1), self.ns.basis_row(o + 2));
-            for (cf, b) in rows {
-                for c in 0..nz {
-                    self.cz[m * nz + c] = cf[0] * n0[c] + cf[1] * n1[c] + cf[2] * n2[c];
-                }
-                self.dz[m] = b - (cf[0] * xp[o] + cf[1] * xp[o + 1] + cf[2] * xp[o + 2]);
-                m += 1;
-            }
-        }
-        let report = self.solver.solve(nz, m, &self.h, &self.g, &self.cz, &self.dz)?;
-        let z = &self.solver.solution()[..nz];
-        self.ns.expand(z, &mut self.x);
-        if self.x[..nx].iter().any(|v| !v.is_finite()) {
-            return Err(WbcError::NonFiniteResult("QP solution"));
-        }
-        for j in 0..nv - 6 {
-            let r = 6 + j;
-            let mut s = self.nle[r];
-            for c in 0..nv {
-                s += self.mass[(r, c)] * self.x[c];
-            }
-            for k in 0..3 * nc {
-                s -= self.jc[(k, r)] * self.x[nv + k];
-            }
-            self.tau[j] = s;
-        }
-        Ok(QpReport {
-            objective: report.objective + 0.5 * self.rho[..self.n_rows].iter().map(|r| r * r).sum::<f64>(),
-            ..report
-        })
     }
 
     /// The reduced QP of the last [`Self::solve`] (`min ½zᵀHz + gᵀz s.t. C z ≥ d`, row-major), e.g.
