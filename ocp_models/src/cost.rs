@@ -1,6 +1,7 @@
 //! Costs `ℓ(x, u)` and the residual cost `a(r(x, u))`.
 
 use crate::activation::Activation;
+use crate::diagonal_quadratic::DiagonalQuadratic;
 use crate::gauss_newton::{add_gradient, add_hessian_block};
 use crate::residual::{Residual, ResidualData};
 use ocp_core::{workspace, CostDerivatives, DMatrix, DVector, Location, OcpError, Result, StateManifold};
@@ -44,6 +45,12 @@ pub trait Cost: Send + Sync {
     /// Accumulates `w·∇ℓ` and `w·∇²ℓ` into `out`: `Lx += w ∂ℓ/∂x`, `Lu += w ∂ℓ/∂u`,
     /// `Lxx += w ∂²ℓ/∂x²`, `Lxu += w ∂²ℓ/∂x∂u`, `Luu += w ∂²ℓ/∂u²`.
     fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives);
+    /// `Some` when `ℓ(x, u) = ½ Σᵢ wᵢ (zᵢ − cᵢ)²` for `z` the state (on a vector space) or the
+    /// control: a [`crate::CostSum`] then evaluates it in its own loop, with the same results
+    /// (see [`crate::diagonal_quadratic`]). Default `None`.
+    fn as_diagonal_quadratic(&self) -> Option<DiagonalQuadratic<'_>> {
+        None
+    }
 }
 
 /// The cost `ℓ(x, u) = a(r(x, u))` of an [`Activation`] `a` on a [`Residual`] `r`.
@@ -125,5 +132,11 @@ impl Cost for ResidualCost {
         add_hessian_block(&mut out.lxx, w, x, x, &ws.arr, diagonal, &mut ws.arr_rx);
         add_hessian_block(&mut out.lxu, w, x, u, &ws.arr, diagonal, &mut ws.arr_ru);
         add_hessian_block(&mut out.luu, w, u, u, &ws.arr, diagonal, &mut ws.arr_ru);
+    }
+    /// A shifted-identity residual under a diagonal quadratic activation.
+    fn as_diagonal_quadratic(&self) -> Option<DiagonalQuadratic<'_>> {
+        let residual = self.residual.as_shifted_identity()?;
+        let weights = self.activation.diagonal_quadratic_weights()?;
+        Some(DiagonalQuadratic { residual, weights })
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::activation::WeightedQuadraticActivation;
 use crate::cost::{Cost, CostData};
+use crate::diagonal_quadratic::DiagonalQuadraticTerm;
 use crate::residual::{ControlResidual, StateResidual};
 use crate::ResidualCost;
 use ocp_core::{workspace, CostDerivatives, DVector, Location, OcpError, Result, StateManifold};
@@ -13,6 +14,9 @@ struct CostItem {
     cost: Arc<dyn Cost>,
     weight: f64,
     active: bool,
+    /// The cost as a diagonal quadratic of a shifted variable, when it declares itself one:
+    /// evaluated here, in place of the cost's own layers.
+    term: Option<DiagonalQuadraticTerm>,
 }
 
 /// `ℓ(x, u) = Σ_{i active} wᵢ ℓᵢ(x, u)` over named costs sharing a state manifold and control
@@ -20,10 +24,18 @@ struct CostItem {
 ///
 /// Items are switched on and off with [`CostSum::set_active`] without recreating datas (a data
 /// holds buffers for every item, active or not). A `CostSum` is itself a [`Cost`], so sums nest.
+///
+/// Items that are a diagonal quadratic of a shifted state or control
+/// ([`Cost::as_diagonal_quadratic`]: a state or control residual under a quadratic or weighted
+/// quadratic activation) are evaluated by the sum in one loop over their entries, with the
+/// operations of their layers in the same order, so the results are those of the layers bit for
+/// bit; other items go through their own `calc` and `calc_diff`.
 pub struct CostSum {
     state: Arc<dyn StateManifold>,
     nu: usize,
     items: Vec<CostItem>,
+    /// Some active item is evaluated through its own layers (and needs its data).
+    uses_item_datas: bool,
 }
 
 struct CostSumWorkspace {
@@ -33,7 +45,7 @@ struct CostSumWorkspace {
 impl CostSum {
     /// An empty sum (`ℓ = 0`) for costs on `state` with `nu` controls.
     pub fn new(state: Arc<dyn StateManifold>, nu: usize) -> Self {
-        Self { state, nu, items: Vec::new() }
+        Self { state, nu, items: Vec::new(), uses_item_datas: false }
     }
 
     /// Adds the active item `weight · cost` under `name`. Rejects a duplicate name, a non-finite
@@ -56,7 +68,9 @@ impl CostSum {
                 return Err(OcpError::Dimension { what, location, expected, found });
             }
         }
-        self.items.push(CostItem { name: name.to_string(), cost, weight, active: true });
+        let term = cost.as_diagonal_quadratic().and_then(DiagonalQuadraticTerm::new);
+        self.items.push(CostItem { name: name.to_string(), cost, weight, active: true, term });
+        self.update_uses_item_datas();
         Ok(())
     }
 
@@ -73,9 +87,24 @@ impl CostSum {
             .ok_or_else(|| OcpError::InvalidArgument(format!("the cost sum has no cost named '{name}'")))
     }
 
+    fn update_uses_item_datas(&mut self) {
+        self.uses_item_datas = self.items.iter().any(|i| i.active && i.term.is_none());
+    }
+
+    /// The items' datas, looked up only when an active item is evaluated through its own layers
+    /// (else empty: no item indexes it).
+    fn item_datas<'a>(&self, data: &'a mut CostData) -> &'a mut [CostData] {
+        if self.uses_item_datas {
+            &mut workspace::<CostSumWorkspace>(&mut data.workspace).items
+        } else {
+            &mut []
+        }
+    }
+
     /// Switches item `name` on or off (error if there is no such item).
     pub fn set_active(&mut self, name: &str, active: bool) -> Result<()> {
         self.find(name)?.active = active;
+        self.update_uses_item_datas();
         Ok(())
     }
 
@@ -122,21 +151,24 @@ impl Cost for CostSum {
         CostData::with_workspace(CostSumWorkspace { items: self.items.iter().map(|i| i.cost.create_data()).collect() })
     }
     fn calc(&self, data: &mut CostData, x: &[f64], u: &[f64]) -> f64 {
-        let ws = workspace::<CostSumWorkspace>(&mut data.workspace);
+        let datas = self.item_datas(data);
         let mut total = 0.0;
-        for (item, d) in self.items.iter().zip(ws.items.iter_mut()) {
-            if item.active {
-                total += item.weight * item.cost.calc(d, x, u);
-            }
+        for (k, item) in self.items.iter().enumerate().filter(|(_, i)| i.active) {
+            let value = match &item.term {
+                Some(term) => term.value(x, u),
+                None => item.cost.calc(&mut datas[k], x, u),
+            };
+            total += item.weight * value;
         }
         data.cost = total;
         total
     }
     fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut CostDerivatives) {
-        let ws = workspace::<CostSumWorkspace>(&mut data.workspace);
-        for (item, d) in self.items.iter().zip(ws.items.iter_mut()) {
-            if item.active {
-                item.cost.calc_diff(d, x, u, w * item.weight, out);
+        let datas = self.item_datas(data);
+        for (k, item) in self.items.iter().enumerate().filter(|(_, i)| i.active) {
+            match &item.term {
+                Some(term) => term.add_derivatives(x, u, w * item.weight, out),
+                None => item.cost.calc_diff(&mut datas[k], x, u, w * item.weight, out),
             }
         }
     }

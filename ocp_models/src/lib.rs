@@ -16,6 +16,7 @@
 //! | costs, `ℓ = a(r(x, u))`, accumulated into an [`ocp_core::CostDerivatives`] | `cost.rs` | [`Cost`], [`CostData`], [`ResidualCost`] |
 //! | the Gauss–Newton products `Rᵀa_r`, `RaᵀA_rr Rb` of a residual cost | `gauss_newton.rs` | |
 //! | weighted sums of named costs; running + terminal pair | `cost_sum.rs` | [`CostSum`], [`StageCosts`] |
+//! | diagonal quadratics of a shifted state or control, evaluated by a cost sum without the layers | `diagonal_quadratic.rs` | [`DiagonalQuadratic`], [`ShiftedIdentity`], [`DiagonalWeights`] |
 //! | rigid-body kinematics and dynamics of kinematic trees (FK, Jacobians, RNEA, CRBA, CoM, centroidal momentum) | `multibody/` | [`multibody::Model`], [`multibody::ModelBuilder`], [`multibody::Data`] |
 //! | action models and costs on rigid-body dynamics (free, contact, impulse dynamics; frame, CoM, force, friction-cone residuals) | `multibody_ocp/` | [`multibody_ocp::FreeForwardDynamics`], [`multibody_ocp::ContactForwardDynamics`], [`multibody_ocp::ImpulseDynamics`], [`multibody_ocp::MultibodyCosts`] |
 //! | continuous-time models and integrators | `integrator/` | [`DifferentialActionModel`], [`DifferentialData`], [`SemiImplicitEuler`], [`Rk4`], [`Pendulum`], [`CartPole`] |
@@ -40,6 +41,7 @@
 pub mod activation;
 pub mod cost;
 pub mod cost_sum;
+pub mod diagonal_quadratic;
 mod gauss_newton;
 pub mod integrator;
 pub mod lqr;
@@ -55,6 +57,7 @@ pub use activation::{
 };
 pub use cost::{Cost, CostData, ResidualCost};
 pub use cost_sum::{CostSum, StageCosts, StageCostsData};
+pub use diagonal_quadratic::{DiagonalQuadratic, DiagonalWeights, ShiftedIdentity, Variable};
 pub use integrator::{
     CartPole, CartPoleParams, DifferentialActionModel, DifferentialData, Pendulum, PendulumParams, Rk4,
     SemiImplicitEuler,

@@ -296,3 +296,168 @@ fn declared_jacobian_blocks_hold_at_random_points() {
         }
     }
 }
+
+/// Every residual that declares `r = z − c` computes it, and only the state residual on a
+/// vector space and the control residual declare it.
+#[test]
+fn shifted_identity_declarations_hold_at_random_points() {
+    let s = state();
+    let product: Arc<dyn StateManifold> = Arc::new(ocp_core::ProductState::augmented(Arc::new(VectorState::new(2)), 2));
+    let cases: Vec<(Arc<dyn Residual>, Option<Variable>)> = vec![
+        (
+            Arc::new(StateResidual::new(s.clone(), DVector::from_vec(vec![0.1, -0.2, 0.3, 0.4]), NU).unwrap()),
+            Some(Variable::State),
+        ),
+        (Arc::new(StateResidual::new(product, DVector::from_vec(vec![0.3, 0.1, -0.2, 0.5]), 1).unwrap()), None),
+        (
+            Arc::new(ControlResidual::new(s.clone(), DVector::from_vec(vec![0.5, -1.0, 2.0])).unwrap()),
+            Some(Variable::Control),
+        ),
+        (linear(5, 1), None),
+    ];
+    let mut r = rng(12);
+    for (k, (res, want)) in cases.into_iter().enumerate() {
+        let declared = res.as_shifted_identity();
+        assert_eq!(declared.map(|d| d.of), want, "residual {k}");
+        let Some(d) = declared else { continue };
+        let mut data = res.create_data();
+        for _ in 0..5 {
+            let x = res.state().random(&mut r);
+            let u = random_vec(&mut r, res.nu(), 2.0);
+            res.calc(&mut data, x.as_slice(), u.as_slice());
+            let z = if d.of == Variable::State { x.as_slice() } else { u.as_slice() };
+            let expected: Vec<f64> = z.iter().zip(d.offset).map(|(z, c)| z - c).collect();
+            assert_eq!(data.r.as_slice(), &expected[..], "residual {k}");
+        }
+    }
+}
+
+/// A cost that hides its declaration, so that a cost sum evaluates it through its layers.
+struct Layered(Arc<dyn Cost>);
+
+impl Cost for Layered {
+    fn state(&self) -> &Arc<dyn StateManifold> {
+        self.0.state()
+    }
+    fn nu(&self) -> usize {
+        self.0.nu()
+    }
+    fn create_data(&self) -> CostData {
+        self.0.create_data()
+    }
+    fn calc(&self, data: &mut CostData, x: &[f64], u: &[f64]) -> f64 {
+        self.0.calc(data, x, u)
+    }
+    fn calc_diff(&self, data: &mut CostData, x: &[f64], u: &[f64], w: f64, out: &mut ocp_core::CostDerivatives) {
+        self.0.calc_diff(data, x, u, w, out)
+    }
+}
+
+/// The diagonal quadratic items a cost sum evaluates itself (state and control residuals under
+/// quadratic and weighted quadratic activations) give the numbers of their layers bit for bit,
+/// mixed with items that take the layers (a linear residual, a barrier), with items switched off.
+#[test]
+fn diagonal_quadratic_items_equal_their_layers_bit_for_bit() {
+    let s = state();
+    let mut r = rng(13);
+    let weighted = |n, r: &mut _| Arc::new(WeightedQuadraticActivation::new(random_vec(r, n, 1.0).abs()).unwrap());
+    let items: Vec<(&str, Arc<dyn Cost>, bool)> = vec![
+        (
+            "x",
+            Arc::new(
+                ResidualCost::new(
+                    Arc::new(StateResidual::new(s.clone(), random_vec(&mut r, NX, 1.0), NU).unwrap()),
+                    weighted(NX, &mut r),
+                )
+                .unwrap(),
+            ),
+            true,
+        ),
+        (
+            "u",
+            Arc::new(
+                ResidualCost::new(
+                    Arc::new(ControlResidual::zero(s.clone(), NU)),
+                    Arc::new(QuadraticActivation::new(NU)),
+                )
+                .unwrap(),
+            ),
+            true,
+        ),
+        ("lin", Arc::new(ResidualCost::new(linear(3, 5), weighted(3, &mut r)).unwrap()), false),
+        (
+            "x2",
+            Arc::new(
+                ResidualCost::new(Arc::new(StateResidual::zero(s.clone(), NU)), Arc::new(QuadraticActivation::new(NX)))
+                    .unwrap(),
+            ),
+            true,
+        ),
+        (
+            "u2",
+            Arc::new(
+                ResidualCost::new(
+                    Arc::new(ControlResidual::new(s.clone(), random_vec(&mut r, NU, 1.0)).unwrap()),
+                    weighted(NU, &mut r),
+                )
+                .unwrap(),
+            ),
+            true,
+        ),
+        (
+            "off",
+            Arc::new(
+                ResidualCost::new(
+                    Arc::new(ControlResidual::zero(s.clone(), NU)),
+                    Arc::new(QuadraticActivation::new(NU)),
+                )
+                .unwrap(),
+            ),
+            true,
+        ),
+        (
+            "barrier",
+            Arc::new(
+                ResidualCost::new(
+                    Arc::new(ControlResidual::zero(s.clone(), NU)),
+                    Arc::new(
+                        QuadraticBarrierActivation::new(
+                            DVector::from_element(NU, -0.3),
+                            DVector::from_element(NU, 0.2),
+                        )
+                        .unwrap(),
+                    ),
+                )
+                .unwrap(),
+            ),
+            false,
+        ),
+    ];
+    let (mut fused, mut layered) = (CostSum::new(s.clone(), NU), CostSum::new(s.clone(), NU));
+    for (k, (name, cost, declares)) in items.into_iter().enumerate() {
+        assert_eq!(cost.as_diagonal_quadratic().is_some(), declares, "item {name}");
+        let w = 0.3 + k as f64 * 0.7;
+        fused.add(name, cost.clone(), w).unwrap();
+        layered.add(name, Arc::new(Layered(cost)), w).unwrap();
+    }
+    for sum in [&mut fused, &mut layered] {
+        sum.set_active("off", false).unwrap();
+    }
+    let (mut df, mut dl) = (fused.create_data(), layered.create_data());
+    let (mut of, mut ol) = (ocp_core::CostDerivatives::zeros(NX, NU), ocp_core::CostDerivatives::zeros(NX, NU));
+    for _ in 0..5 {
+        let x = random_vec(&mut r, NX, 2.0);
+        let u = random_vec(&mut r, NU, 2.0);
+        let (x, u) = (x.as_slice(), u.as_slice());
+        assert_eq!(fused.calc(&mut df, x, u).to_bits(), layered.calc(&mut dl, x, u).to_bits());
+        fused.calc_diff_set(&mut df, x, u, 0.7, &mut of);
+        layered.calc_diff_set(&mut dl, x, u, 0.7, &mut ol);
+        let bits = |m: &[f64]| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        for (a, b) in [(&of.lx, &ol.lx), (&of.lu, &ol.lu)] {
+            assert_eq!(bits(a.as_slice()), bits(b.as_slice()), "gradients");
+        }
+        for (a, b) in [(&of.lxx, &ol.lxx), (&of.lxu, &ol.lxu), (&of.luu, &ol.luu)] {
+            assert_eq!(bits(a.as_slice()), bits(b.as_slice()), "Hessians");
+        }
+    }
+}

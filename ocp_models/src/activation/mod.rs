@@ -18,6 +18,7 @@ pub use quadratic::QuadraticActivation;
 pub use smooth_abs::SmoothAbsActivation;
 pub use weighted::WeightedQuadraticActivation;
 
+use crate::diagonal_quadratic::DiagonalWeights;
 use ocp_core::{DMatrix, DVector};
 use std::fmt::Debug;
 
@@ -34,6 +35,11 @@ pub trait Activation: Send + Sync + Debug {
     /// rows instead of multiplying by the Hessian. Default `false`.
     fn has_diagonal_hessian(&self) -> bool {
         false
+    }
+    /// `Some` when `a(r) = ½ Σᵢ wᵢ rᵢ²` (costs may then skip the activation layer, see
+    /// [`crate::diagonal_quadratic`]). Default `None`.
+    fn diagonal_quadratic_weights(&self) -> Option<DiagonalWeights<'_>> {
+        None
     }
     /// Gradient `ar = ∂a/∂r` (size `nr`) and Hessian `arr = ∂²a/∂r²` (`nr × nr`, fully
     /// overwritten).

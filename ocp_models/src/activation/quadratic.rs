@@ -1,6 +1,7 @@
 //! The plain quadratic activation.
 
 use super::{write_diagonal, Activation};
+use crate::diagonal_quadratic::DiagonalWeights;
 use ocp_core::{DMatrix, DVector};
 
 /// `a(r) = ½‖r‖²`, with `∂a/∂r = r` and `∂²a/∂r² = I`.
@@ -22,6 +23,9 @@ impl Activation for QuadraticActivation {
     }
     fn nr(&self) -> usize {
         self.nr
+    }
+    fn diagonal_quadratic_weights(&self) -> Option<DiagonalWeights<'_>> {
+        Some(DiagonalWeights::Unit)
     }
     fn calc(&self, r: &[f64]) -> f64 {
         0.5 * r.iter().map(|a| a * a).sum::<f64>()

@@ -1,6 +1,7 @@
 //! The diagonally weighted quadratic activation.
 
 use super::{write_diagonal, Activation};
+use crate::diagonal_quadratic::DiagonalWeights;
 use ocp_core::{DMatrix, DVector, Location, OcpError, Result};
 
 /// `a(r) = ½ rᵀ diag(w) r = ½ Σᵢ wᵢ rᵢ²`, with `∂a/∂r = w ⊙ r` and `∂²a/∂r² = diag(w)`.
@@ -31,6 +32,9 @@ impl Activation for WeightedQuadraticActivation {
     }
     fn nr(&self) -> usize {
         self.w.len()
+    }
+    fn diagonal_quadratic_weights(&self) -> Option<DiagonalWeights<'_>> {
+        Some(DiagonalWeights::Given(self.w.as_slice()))
     }
     fn calc(&self, r: &[f64]) -> f64 {
         0.5 * r.iter().zip(self.w.as_slice()).map(|(a, w)| w * a * a).sum::<f64>()

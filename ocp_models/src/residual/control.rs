@@ -1,6 +1,7 @@
 //! The control-regularisation residual.
 
 use super::{JacobianBlock, Residual, ResidualData};
+use crate::diagonal_quadratic::{ShiftedIdentity, Variable};
 use ocp_core::{DVector, Location, Result, StateManifold};
 use std::sync::Arc;
 
@@ -44,6 +45,10 @@ impl Residual for ControlResidual {
     /// `Rx = 0`, `Ru = I`.
     fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
         [JacobianBlock::Zero, JacobianBlock::Identity]
+    }
+    /// `r = u − u_ref`.
+    fn as_shifted_identity(&self) -> Option<ShiftedIdentity<'_>> {
+        Some(ShiftedIdentity { of: Variable::Control, offset: self.uref.as_slice() })
     }
     fn create_data(&self) -> ResidualData {
         let mut d = ResidualData::new(self.nr(), self.state.ndx(), self.nu());

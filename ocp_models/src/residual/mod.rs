@@ -15,6 +15,7 @@ pub use control::ControlResidual;
 pub use linear::LinearResidual;
 pub use state::StateResidual;
 
+use crate::diagonal_quadratic::ShiftedIdentity;
 use ocp_core::{DMatrix, DVector, StateManifold};
 use std::any::Any;
 use std::sync::Arc;
@@ -77,6 +78,12 @@ pub trait Residual: Send + Sync {
     /// `ocp_models` check each residual's declaration against its computed Jacobians.
     fn jacobian_blocks(&self) -> [JacobianBlock; 2] {
         [JacobianBlock::General, JacobianBlock::General]
+    }
+    /// `Some` when `r(x, u) = z − c` at every point, `z` the state (on a vector space) or the
+    /// control: costs on it may then skip the residual layer (see [`crate::diagonal_quadratic`]).
+    /// Default `None`. The tests of `ocp_models` check each residual's declaration.
+    fn as_shifted_identity(&self) -> Option<ShiftedIdentity<'_>> {
+        None
     }
     /// Buffers for this residual (constant Jacobians prefilled).
     fn create_data(&self) -> ResidualData {

@@ -1,6 +1,7 @@
 //! The state-tracking residual.
 
 use super::{JacobianBlock, Residual, ResidualData};
+use crate::diagonal_quadratic::{ShiftedIdentity, Variable};
 use ocp_core::linalg::mview_mut;
 use ocp_core::{AssignOp, DVector, Location, Result, StateManifold};
 use std::sync::Arc;
@@ -51,6 +52,10 @@ impl Residual for StateResidual {
             _ => JacobianBlock::General,
         };
         [rx, JacobianBlock::Zero]
+    }
+    /// `r = x − x_ref` on a vector space.
+    fn as_shifted_identity(&self) -> Option<ShiftedIdentity<'_>> {
+        self.state.is_vector_space().then_some(ShiftedIdentity { of: Variable::State, offset: self.xref.as_slice() })
     }
     /// Buffers with `Rx = I` prefilled on a vector space (constant there), and outside the
     /// leading block when the Jacobian is the identity but that block.
