@@ -10,8 +10,9 @@
 //! both; without it, every case runs the run-time-size kernels. The FMA-peak fraction divides the
 //! flops of the recursion (`riccati_flops`, counted in `docs/solvers.md`; the model evaluation
 //! and the rollout are not counted, their time is) by the iteration's time and by this CPU's FMA
-//! peak, measured here: independent 4-lane FMAs on 12 accumulators (`fma_peak_gflops`; e.g. a
-//! Zen 1 core splits each 4-lane FMA in two and peaks at 8 flops per cycle, not 16).
+//! peak, measured here: independent FMAs on 12 accumulators at the widest vectors the kernels use,
+//! 8 lanes with AVX-512F, else 4 (`fma_peak_gflops`; e.g. a Zen 1 core splits each 4-lane FMA in
+//! two and peaks at 8 flops per cycle, not 16).
 
 use ocp_core::{ActionModel, DVector, ShootingProblem};
 use ocp_models::{LqrModel, Unicycle};
@@ -96,14 +97,16 @@ impl Case {
     }
 }
 
-/// This core's double-precision FMA throughput in Gflop/s: the best of 5 runs of 12 independent
-/// 4-lane FMA chains (enough to cover the FMA latency on two pipes), NaN without AVX2 + FMA.
-fn fma_peak_gflops() -> f64 {
+/// This core's double-precision FMA throughput in Gflop/s at the widest vectors the kernels use,
+/// and that width in lanes: the best of 5 runs of 12 independent FMA chains (enough to cover the
+/// FMA latency on two pipes) of 8 lanes on a CPU with AVX-512F (the kernels' `gemm` tiles run 8
+/// lanes there), else of 4 lanes; NaN without AVX2 + FMA.
+fn fma_peak_gflops() -> (f64, usize) {
     #[cfg(target_arch = "x86_64")]
     if ocp_core::simd::fma_available() {
         use std::arch::x86_64::*;
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn chains(n: usize) -> f64 {
+        unsafe fn chains4(n: usize) -> f64 {
             let (a, b) = (_mm256_set1_pd(0.999_999), _mm256_set1_pd(1e-7));
             let mut acc = [_mm256_set1_pd(1.0); 12];
             for _ in 0..n {
@@ -116,18 +119,36 @@ fn fma_peak_gflops() -> f64 {
             _mm256_storeu_pd(out.as_mut_ptr(), sum);
             out.iter().sum()
         }
+        #[target_feature(enable = "avx512f")]
+        unsafe fn chains8(n: usize) -> f64 {
+            let (a, b) = (_mm512_set1_pd(0.999_999), _mm512_set1_pd(1e-7));
+            let mut acc = [_mm512_set1_pd(1.0); 12];
+            for _ in 0..n {
+                for r in acc.iter_mut() {
+                    *r = _mm512_fmadd_pd(*r, a, b);
+                }
+            }
+            _mm512_reduce_add_pd(acc.iter().fold(_mm512_setzero_pd(), |s, r| _mm512_add_pd(s, *r)))
+        }
+        let lanes = if is_x86_feature_detected!("avx512f") { 8 } else { 4 };
         let n = 20_000_000;
         let best = (0..5)
             .map(|_| {
                 let start = Instant::now();
-                // SAFETY: AVX2 and FMA are available (checked)
-                black_box(unsafe { chains(black_box(n)) });
+                // SAFETY: AVX2 and FMA are available (checked), and AVX-512F for 8 lanes
+                black_box(unsafe {
+                    if lanes == 8 {
+                        chains8(black_box(n))
+                    } else {
+                        chains4(black_box(n))
+                    }
+                });
                 start.elapsed().as_secs_f64()
             })
             .fold(f64::INFINITY, f64::min);
-        return (n * 12 * 8) as f64 / best / 1e9;
+        return ((n * 12 * 2 * lanes) as f64 / best / 1e9, lanes);
     }
-    f64::NAN
+    (f64::NAN, 0)
 }
 
 fn main() {
@@ -136,7 +157,7 @@ fn main() {
     let fixed = args.iter().any(|a| a == "--fixed");
     let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1));
     let batches: usize = value("--batches").and_then(|v| v.parse().ok()).unwrap_or(30);
-    let peak_gflops = fma_peak_gflops();
+    let (peak_gflops, fma_lanes) = fma_peak_gflops();
     let only = value("--only").cloned();
 
     let mut cases = Vec::new();
@@ -166,6 +187,7 @@ fn main() {
         }
     }
     if !json {
+        println!("FMA peak {peak_gflops:.1} Gflop/s ({fma_lanes}-lane FMAs)");
         println!(
             "{:<18} {:>3} {:>3} {:>4} {:>10} {:>10} {:>8}",
             "case", "nx", "nu", "T", "mean µs", "min µs", "% peak"
@@ -178,8 +200,8 @@ fn main() {
         let peak = flops / (min * 1e3) / peak_gflops;
         if json {
             println!(
-                "{{\"case\":\"{}\",\"nx\":{},\"nu\":{},\"T\":{},\"mean_us\":{:.3},\"min_us\":{:.3},\"riccati_flops\":{:.0},\"peak_gflops\":{:.1},\"fraction_of_fma_peak\":{:.4}}}",
-                case.name, case.nx, case.nu, case.t, mean, min, flops, peak_gflops, peak
+                "{{\"case\":\"{}\",\"nx\":{},\"nu\":{},\"T\":{},\"mean_us\":{:.3},\"min_us\":{:.3},\"riccati_flops\":{:.0},\"peak_gflops\":{:.1},\"fma_lanes\":{},\"fraction_of_fma_peak\":{:.4}}}",
+                case.name, case.nx, case.nu, case.t, mean, min, flops, peak_gflops, fma_lanes, peak
             );
         } else {
             println!(

@@ -15,7 +15,7 @@ pub(crate) enum Init<'a> {
 
 /// [`Init`] at one tile: the pointer is at the tile's entry `(i, j)` of `C₀`.
 #[derive(Clone, Copy)]
-enum InitAt {
+pub(super) enum InitAt {
     Acc,
     Zero,
     From(*const f64, usize),
@@ -153,6 +153,10 @@ unsafe fn gemm_cols<A: Arith, const NC: usize>(
     }
 }
 
+/// Fewest rows of `C` for which `gemm` runs the 8-lane tiles of `gemm_avx512.rs` on a CPU with
+/// AVX-512F.
+const AVX512_MIN_ROWS: usize = 16;
+
 /// Smallest slice length holding column-major `rows × cols` entries with leading dimension `ld`.
 #[inline(always)]
 pub(super) fn extent(rows: usize, cols: usize, ld: usize) -> usize {
@@ -200,6 +204,13 @@ pub(crate) fn gemm<A: Arith>(
         }
     };
     let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
+    #[cfg(target_arch = "x86_64")]
+    if A::HARDWARE && m >= AVX512_MIN_ROWS && super::gemm_avx512::avx512_available() {
+        // SAFETY: the extents were checked above and the CPU has AVX-512F; the 8-lane tiles
+        // compute the entries of the 4-lane ones with the same operations (`gemm_avx512.rs`).
+        unsafe { super::gemm_avx512::gemm(cp, ldc, init, ap, lda, bp, ldb, m, k, n, alpha, lower) };
+        return;
+    }
     // 12 × 3 tiles (9 accumulators, 3 loads and 3 broadcasts per 9 FMAs) from 12 rows on; 4-column
     // groups below 12 rows and for `lower` products (the groups start on the diagonal: 24 instead
     // of 27 register columns of a 12 × 12 triangle), whose 12-row tiles hold 12 accumulators, 3
@@ -259,9 +270,10 @@ mod tests {
     }
 
     /// Every row count of the tiles and masked edges, bit for bit against [`reference`] (the
-    /// lower triangle only for `lower` products).
+    /// lower triangle only for `lower` products). On a CPU with AVX-512F, `Fused` runs the 8-lane
+    /// tiles from 16 rows on (up to two 24-row tiles and every edge here).
     fn check_gemm_edges<A: Arith>() {
-        for m in 1..30 {
+        for m in (1..30).chain([40, 47, 48, 49, 55, 57, 64]) {
             for (k, n) in [(1, 1), (5, 3), (21, 21), (12, 7), (20, 13)] {
                 let a: Vec<f64> = (0..m * k).map(|i| ((i * 37 % 101) as f64 * 0.013).sin()).collect();
                 let b: Vec<f64> = (0..k * n).map(|i| ((i * 53 % 97) as f64 * 0.021).cos()).collect();

@@ -8,6 +8,7 @@
 pub(crate) use ocp_core::simd::{axpy, fma_available, Arith, Fused, Plain};
 
 mod gemm;
+mod gemm_avx512;
 use gemm::extent;
 #[cfg(test)]
 pub(crate) use gemm::gemm_nn;
