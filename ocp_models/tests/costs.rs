@@ -360,78 +360,24 @@ impl Cost for Layered {
 fn diagonal_quadratic_items_equal_their_layers_bit_for_bit() {
     let s = state();
     let mut r = rng(13);
-    let weighted = |n, r: &mut _| Arc::new(WeightedQuadraticActivation::new(random_vec(r, n, 1.0).abs()).unwrap());
+    let weighted = |n, r: &mut _| -> Arc<dyn Activation> {
+        Arc::new(WeightedQuadraticActivation::new(random_vec(r, n, 1.0).abs()).unwrap())
+    };
+    let rc = |res: Arc<dyn Residual>, act: Arc<dyn Activation>| -> Arc<dyn Cost> {
+        Arc::new(ResidualCost::new(res, act).unwrap())
+    };
+    let unit = |n| Arc::new(QuadraticActivation::new(n)) as Arc<dyn Activation>;
+    let barrier = QuadraticBarrierActivation::new(DVector::from_element(NU, -0.3), DVector::from_element(NU, 0.2));
+    let xref = random_vec(&mut r, NX, 1.0);
+    let uref = random_vec(&mut r, NU, 1.0);
     let items: Vec<(&str, Arc<dyn Cost>, bool)> = vec![
-        (
-            "x",
-            Arc::new(
-                ResidualCost::new(
-                    Arc::new(StateResidual::new(s.clone(), random_vec(&mut r, NX, 1.0), NU).unwrap()),
-                    weighted(NX, &mut r),
-                )
-                .unwrap(),
-            ),
-            true,
-        ),
-        (
-            "u",
-            Arc::new(
-                ResidualCost::new(
-                    Arc::new(ControlResidual::zero(s.clone(), NU)),
-                    Arc::new(QuadraticActivation::new(NU)),
-                )
-                .unwrap(),
-            ),
-            true,
-        ),
-        ("lin", Arc::new(ResidualCost::new(linear(3, 5), weighted(3, &mut r)).unwrap()), false),
-        (
-            "x2",
-            Arc::new(
-                ResidualCost::new(Arc::new(StateResidual::zero(s.clone(), NU)), Arc::new(QuadraticActivation::new(NX)))
-                    .unwrap(),
-            ),
-            true,
-        ),
-        (
-            "u2",
-            Arc::new(
-                ResidualCost::new(
-                    Arc::new(ControlResidual::new(s.clone(), random_vec(&mut r, NU, 1.0)).unwrap()),
-                    weighted(NU, &mut r),
-                )
-                .unwrap(),
-            ),
-            true,
-        ),
-        (
-            "off",
-            Arc::new(
-                ResidualCost::new(
-                    Arc::new(ControlResidual::zero(s.clone(), NU)),
-                    Arc::new(QuadraticActivation::new(NU)),
-                )
-                .unwrap(),
-            ),
-            true,
-        ),
-        (
-            "barrier",
-            Arc::new(
-                ResidualCost::new(
-                    Arc::new(ControlResidual::zero(s.clone(), NU)),
-                    Arc::new(
-                        QuadraticBarrierActivation::new(
-                            DVector::from_element(NU, -0.3),
-                            DVector::from_element(NU, 0.2),
-                        )
-                        .unwrap(),
-                    ),
-                )
-                .unwrap(),
-            ),
-            false,
-        ),
+        ("x", rc(Arc::new(StateResidual::new(s.clone(), xref, NU).unwrap()), weighted(NX, &mut r)), true),
+        ("u", rc(Arc::new(ControlResidual::zero(s.clone(), NU)), unit(NU)), true),
+        ("lin", rc(linear(3, 5), weighted(3, &mut r)), false),
+        ("x2", rc(Arc::new(StateResidual::zero(s.clone(), NU)), unit(NX)), true),
+        ("u2", rc(Arc::new(ControlResidual::new(s.clone(), uref).unwrap()), weighted(NU, &mut r)), true),
+        ("off", rc(Arc::new(ControlResidual::zero(s.clone(), NU)), unit(NU)), true),
+        ("barrier", rc(Arc::new(ControlResidual::zero(s.clone(), NU)), Arc::new(barrier.unwrap())), false),
     ];
     let (mut fused, mut layered) = (CostSum::new(s.clone(), NU), CostSum::new(s.clone(), NU));
     for (k, (name, cost, declares)) in items.into_iter().enumerate() {
