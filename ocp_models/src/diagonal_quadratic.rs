@@ -7,7 +7,7 @@
 //! A residual declares `r = z − c` with [`crate::Residual::as_shifted_identity`], an activation
 //! `a(r) = ½ Σ wᵢ rᵢ²` with [`crate::Activation::diagonal_quadratic_weights`], and a
 //! [`crate::ResidualCost`] of both is then a [`DiagonalQuadratic`]
-//! ([`crate::Cost::as_diagonal_quadratic`]). [`DiagonalQuadraticTerm`] evaluates it with the same
+//! ([`crate::Cost::as_diagonal_quadratic`]). The cost sum evaluates it with the same
 //! operations in the same order as the layered path (`r = z − c`, `a = ½ Σ wᵢ rᵢ rᵢ`,
 //! `g += s·(w ⊙ r)`, `Hᵢᵢ += s·wᵢ`), so the two give the same numbers bit for bit.
 
