@@ -157,6 +157,58 @@ unsafe fn gemm_cols<A: Arith, const NC: usize>(
 /// AVX-512F.
 const AVX512_MIN_ROWS: usize = 16;
 
+/// Most rows of `C` for which `gemm` runs [`gemm_scalar`].
+const SCALAR_MAX_ROWS: usize = 3;
+
+/// `gemm` entry by entry with scalar `A::madd`, for at most one register of rows: each entry
+/// takes the operations of a tile's lane in their order (`acc ← b[p, j]·a[i, p] + acc` from zero,
+/// then the same combination with `C₀`), and the same entries are computed (a `lower` product's
+/// column `j` from row `4⌊min(4⌊j/4⌋, m)/4⌋`), so the results are the tiles' bit for bit; below 4
+/// rows a masked tile's loads, stores and loop control cost more than the arithmetic (the sweep's
+/// unicycle, 3 states and 2 controls: 0.85× the iteration time of the masked tiles).
+///
+/// # Safety
+/// As [`gemm_tile`] for rows `0..m` of columns `0..n` (checked once by [`gemm`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn gemm_scalar<A: Arith>(
+    c: *mut f64,
+    ldc: usize,
+    init: InitAt,
+    a: *const f64,
+    lda: usize,
+    b: *const f64,
+    ldb: usize,
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    lower: bool,
+) {
+    for j in 0..n {
+        let r0 = if lower { ((j / 4 * 4).min(m) / 4) * 4 } else { 0 };
+        let bj = b.add(j * ldb);
+        for i in r0..m {
+            let mut acc = 0.0;
+            for p in 0..k {
+                acc = A::madd(*bj.add(p), *a.add(p * lda + i), acc);
+            }
+            let out = c.add(j * ldc + i);
+            let base = match init {
+                InitAt::Acc => *out,
+                InitAt::Zero => 0.0,
+                InitAt::From(c0, ld0) => *c0.add(j * ld0 + i),
+            };
+            *out = match init {
+                InitAt::Zero if alpha == 1.0 => acc,
+                _ if alpha == 1.0 => acc + base,
+                _ if alpha == -1.0 => base - acc,
+                _ => A::madd(alpha, acc, base),
+            };
+        }
+    }
+}
+
 /// Smallest slice length holding column-major `rows × cols` entries with leading dimension `ld`.
 #[inline(always)]
 pub(super) fn extent(rows: usize, cols: usize, ld: usize) -> usize {
@@ -204,6 +256,11 @@ pub(crate) fn gemm<A: Arith>(
         }
     };
     let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
+    if m <= SCALAR_MAX_ROWS {
+        // SAFETY: the extents were checked above.
+        unsafe { gemm_scalar::<A>(cp, ldc, init, ap, lda, bp, ldb, m, k, n, alpha, lower) };
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     if A::HARDWARE && m >= AVX512_MIN_ROWS && super::gemm_avx512::avx512_available() {
         // SAFETY: the extents were checked above and the CPU has AVX-512F; the 8-lane tiles
@@ -270,8 +327,9 @@ mod tests {
     }
 
     /// Every row count of the tiles and masked edges, bit for bit against [`reference`] (the
-    /// lower triangle only for `lower` products). On a CPU with AVX-512F, `Fused` runs the 8-lane
-    /// tiles from 16 rows on (up to two 24-row tiles and every edge here).
+    /// lower triangle only for `lower` products). Up to 3 rows this is the scalar path; on a CPU
+    /// with AVX-512F, `Fused` runs the 8-lane tiles from 16 rows on (up to two 24-row tiles and
+    /// every edge here).
     fn check_gemm_edges<A: Arith>() {
         for m in (1..30).chain([40, 47, 48, 49, 55, 57, 64]) {
             for (k, n) in [(1, 1), (5, 3), (21, 21), (12, 7), (20, 13)] {
