@@ -23,7 +23,9 @@ struct CostItem {
 /// size; every derivative block is the same weighted sum of the items' blocks.
 ///
 /// Items are switched on and off with [`CostSum::set_active`] without recreating datas (a data
-/// holds buffers for every item, active or not). A `CostSum` is itself a [`Cost`], so sums nest.
+/// holds buffers for every item, active or not). Create datas after adding items: a data holds
+/// the buffers of the items the sum had when it was created, and an item added later is skipped
+/// by it. A `CostSum` is itself a [`Cost`], so sums nest.
 ///
 /// Items that are a diagonal quadratic of a shifted state or control
 /// ([`Cost::as_diagonal_quadratic`]: a state or control residual under a quadratic or weighted
@@ -36,6 +38,15 @@ pub struct CostSum {
     items: Vec<CostItem>,
     /// Some active item is evaluated through its own layers (and needs its data).
     uses_item_datas: bool,
+    /// A number no other sum and no earlier state of this one has: taken afresh at every change
+    /// of the items, their weights or their switches (see [`StageCosts::calc_diff_owned`]).
+    generation: u64,
+}
+
+/// A number not given before (the [`CostSum::generation`] of a new or changed sum).
+fn fresh_generation() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 struct CostSumWorkspace {
@@ -45,7 +56,7 @@ struct CostSumWorkspace {
 impl CostSum {
     /// An empty sum (`ℓ = 0`) for costs on `state` with `nu` controls.
     pub fn new(state: Arc<dyn StateManifold>, nu: usize) -> Self {
-        Self { state, nu, items: Vec::new(), uses_item_datas: false }
+        Self { state, nu, items: Vec::new(), uses_item_datas: false, generation: fresh_generation() }
     }
 
     /// Adds the active item `weight · cost` under `name`. Rejects a duplicate name, a non-finite
@@ -89,6 +100,26 @@ impl CostSum {
 
     fn update_uses_item_datas(&mut self) {
         self.uses_item_datas = self.items.iter().any(|i| i.active && i.term.is_none());
+        self.generation = fresh_generation();
+    }
+
+    /// True when every active item is a diagonal quadratic: the Hessian of the sum is then the
+    /// constant `Σ wᵢ diag(wᵢ)` over them.
+    fn hessian_is_constant(&self) -> bool {
+        !self.uses_item_datas
+    }
+
+    /// `out.lx`, `out.lu` ← `scale·∇ℓ` of a sum whose Hessian is constant (the other blocks are
+    /// left alone); the same operations as the gradient part of [`CostSum::calc_diff_set`].
+    fn set_gradient(&self, x: &[f64], u: &[f64], scale: f64, out: &mut CostDerivatives) {
+        debug_assert!(self.hessian_is_constant());
+        out.lx.fill(0.0);
+        out.lu.fill(0.0);
+        for item in self.items.iter().filter(|i| i.active) {
+            if let Some(term) = &item.term {
+                term.add_gradient(x, u, scale * item.weight, out);
+            }
+        }
     }
 
     /// The items' datas, looked up only when an active item is evaluated through its own layers
@@ -114,6 +145,7 @@ impl CostSum {
             return Err(OcpError::InvalidArgument(format!("the weight of cost '{name}' must be finite, got {weight}")));
         }
         self.find(name)?.weight = weight;
+        self.generation = fresh_generation();
         Ok(())
     }
 
@@ -156,7 +188,7 @@ impl Cost for CostSum {
         for (k, item) in self.items.iter().enumerate().filter(|(_, i)| i.active) {
             let value = match &item.term {
                 Some(term) => term.value(x, u),
-                None => item.cost.calc(&mut datas[k], x, u),
+                None => datas.get_mut(k).map_or(0.0, |d| item.cost.calc(d, x, u)),
             };
             total += item.weight * value;
         }
@@ -168,7 +200,11 @@ impl Cost for CostSum {
         for (k, item) in self.items.iter().enumerate().filter(|(_, i)| i.active) {
             match &item.term {
                 Some(term) => term.add_derivatives(x, u, w * item.weight, out),
-                None => item.cost.calc_diff(&mut datas[k], x, u, w * item.weight, out),
+                None => {
+                    if let Some(d) = datas.get_mut(k) {
+                        item.cost.calc_diff(d, x, u, w * item.weight, out);
+                    }
+                }
             }
         }
     }
@@ -189,6 +225,9 @@ pub struct StageCosts {
 pub struct StageCostsData {
     running: CostData,
     terminal: CostData,
+    /// `(scale, generation)` of the running sum whose constant Hessian the model's own `out`
+    /// holds, written by [`StageCosts::calc_diff_owned`] (`None` after any other write).
+    held_hessian: Option<(f64, u64)>,
 }
 
 impl StageCosts {
@@ -273,7 +312,11 @@ impl StageCosts {
     }
     /// Datas of both sums.
     pub fn create_data(&self) -> StageCostsData {
-        StageCostsData { running: self.running.create_data(), terminal: self.terminal.create_data() }
+        StageCostsData {
+            running: self.running.create_data(),
+            terminal: self.terminal.create_data(),
+            held_hessian: None,
+        }
     }
     /// `ℓ(x, u)`.
     pub fn calc(&self, data: &mut StageCostsData, x: &[f64], u: &[f64]) -> f64 {
@@ -281,7 +324,32 @@ impl StageCosts {
     }
     /// `out ← scale · (∇ℓ, ∇²ℓ)` at `(x, u)` (after [`Self::calc`]).
     pub fn calc_diff(&self, data: &mut StageCostsData, x: &[f64], u: &[f64], scale: f64, out: &mut CostDerivatives) {
+        data.held_hessian = None;
         self.running.calc_diff_set(&mut data.running, x, u, scale, out);
+    }
+    /// [`Self::calc_diff`] for a model whose `out` — its data's `l`, in the data that holds
+    /// `data` — is written by these costs only: when every active running item is a diagonal
+    /// quadratic, the Hessian blocks, constant, are written at the first call and kept, and the
+    /// later calls at the same `scale` (with the sums unchanged) write the gradients alone, as a
+    /// hand-written model keeps its constant blocks. The results are those of
+    /// [`Self::calc_diff`] bit for bit; [`Self::calc_diff`] and [`Self::calc_diff_terminal`] on the
+    /// same `data` end the holding.
+    pub fn calc_diff_owned(
+        &self,
+        data: &mut StageCostsData,
+        x: &[f64],
+        u: &[f64],
+        scale: f64,
+        out: &mut CostDerivatives,
+    ) {
+        let r = &self.running;
+        let key = (scale, r.generation);
+        if r.hessian_is_constant() && data.held_hessian == Some(key) {
+            r.set_gradient(x, u, scale, out);
+        } else {
+            r.calc_diff_set(&mut data.running, x, u, scale, out);
+            data.held_hessian = r.hessian_is_constant().then_some(key);
+        }
     }
     /// `ℓ_T(x)`.
     pub fn calc_terminal(&self, data: &mut StageCostsData, x: &[f64]) -> f64 {
@@ -290,6 +358,7 @@ impl StageCosts {
     /// `out ← (∇ℓ_T, ∇²ℓ_T)` at `x` (after [`Self::calc_terminal`]); the control blocks are
     /// those of the terminal sum at `u = 0` (zero for state-only costs).
     pub fn calc_diff_terminal(&self, data: &mut StageCostsData, x: &[f64], out: &mut CostDerivatives) {
+        data.held_hessian = None;
         self.terminal.calc_diff_set(&mut data.terminal, x, self.zero_u.as_slice(), 1.0, out);
     }
 }

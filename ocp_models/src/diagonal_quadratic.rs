@@ -87,26 +87,30 @@ impl DiagonalQuadraticTerm {
 
     /// `g += s·(w ⊙ r)` and `diag(H) += s·w` into the blocks of `z` (`Lx`, `Lxx` or `Lu`, `Luu`).
     pub(crate) fn add_derivatives(&self, x: &[f64], u: &[f64], s: f64, out: &mut CostDerivatives) {
-        let (g, h) = match self.of {
-            Variable::State => (&mut out.lx, &mut out.lxx),
-            Variable::Control => (&mut out.lu, &mut out.luu),
+        self.add_gradient(x, u, s, out);
+        let h = match self.of {
+            Variable::State => &mut out.lxx,
+            Variable::Control => &mut out.luu,
         };
         let n = h.nrows();
-        let (g, h) = (g.as_mut_slice(), h.as_mut_slice());
+        let h = h.as_mut_slice();
+        match &self.weights {
+            None => (0..self.offset.len()).for_each(|i| h[i * (n + 1)] += s),
+            Some(w) => w.iter().enumerate().for_each(|(i, wi)| h[i * (n + 1)] += s * wi),
+        }
+    }
+
+    /// `g += s·(w ⊙ r)` into the gradient of `z` (`Lx` or `Lu`) alone: the Hessian `s·diag(w)`
+    /// does not depend on the point.
+    pub(crate) fn add_gradient(&self, x: &[f64], u: &[f64], s: f64, out: &mut CostDerivatives) {
+        let g = match self.of {
+            Variable::State => out.lx.as_mut_slice(),
+            Variable::Control => out.lu.as_mut_slice(),
+        };
         let r = self.z(x, u).iter().zip(&self.offset).map(|(z, c)| z - c);
         match &self.weights {
-            None => {
-                for (i, ri) in r.enumerate() {
-                    g[i] += s * ri;
-                    h[i * (n + 1)] += s;
-                }
-            }
-            Some(w) => {
-                for ((i, ri), wi) in r.enumerate().zip(w) {
-                    g[i] += s * (wi * ri);
-                    h[i * (n + 1)] += s * wi;
-                }
-            }
+            None => g.iter_mut().zip(r).for_each(|(gi, ri)| *gi += s * ri),
+            Some(w) => g.iter_mut().zip(r.zip(w)).for_each(|(gi, (ri, wi))| *gi += s * (wi * ri)),
         }
     }
 }

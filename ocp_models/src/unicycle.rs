@@ -121,7 +121,7 @@ impl ActionModel for Unicycle {
         data.fx[(1, 2)] = c * u[0] * self.dt;
         data.fu[(0, 0)] = c * self.dt;
         data.fu[(1, 0)] = s * self.dt;
-        self.costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
+        self.costs.calc_diff_owned(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
     /// `ℓ_T(x)`, `x⁺ = x`.
     fn calc_terminal(&self, data: &mut ActionData, x: &[f64]) {

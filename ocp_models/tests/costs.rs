@@ -407,3 +407,62 @@ fn diagonal_quadratic_items_equal_their_layers_bit_for_bit() {
         }
     }
 }
+
+/// `calc_diff_owned` keeps the constant Hessian of an all-diagonal-quadratic running sum in its
+/// `out` and rewrites only the gradients: its blocks equal `calc_diff`'s on a fresh data bit for
+/// bit, call after call, across a terminal call on the same data, a change of scale, a change
+/// of weight and a switched item, and with an item that takes the layers (never held).
+#[test]
+fn owned_calc_diff_equals_calc_diff_bit_for_bit() {
+    let s = state();
+    let mut r = rng(14);
+    let mut costs = StageCosts::tracking(
+        s.clone(),
+        random_vec(&mut r, NX, 1.0),
+        random_vec(&mut r, NX, 1.0).abs(),
+        random_vec(&mut r, NU, 1.0).abs(),
+        random_vec(&mut r, NX, 1.0).abs(),
+    )
+    .unwrap();
+    let bits = |o: &ocp_core::CostDerivatives| -> Vec<u64> {
+        [&o.lx, &o.lu]
+            .iter()
+            .flat_map(|v| v.iter())
+            .chain([&o.lxx, &o.lxu, &o.luu].iter().flat_map(|m| m.iter()))
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    let mut owned = costs.create_data();
+    let mut out = ocp_core::CostDerivatives::zeros(NX, NU);
+    let mut check =
+        |costs: &StageCosts, owned: &mut StageCostsData, out: &mut ocp_core::CostDerivatives, scale: f64, k: usize| {
+            let x = random_vec(&mut r, NX, 2.0);
+            let u = random_vec(&mut r, NU, 2.0);
+            let (x, u) = (x.as_slice(), u.as_slice());
+            costs.calc(owned, x, u);
+            costs.calc_diff_owned(owned, x, u, scale, out);
+            let (mut fresh, mut want) = (costs.create_data(), ocp_core::CostDerivatives::zeros(NX, NU));
+            costs.calc(&mut fresh, x, u);
+            costs.calc_diff(&mut fresh, x, u, scale, &mut want);
+            assert_eq!(bits(out), bits(&want), "call {k}");
+        };
+    for k in 0..3 {
+        check(&costs, &mut owned, &mut out, 1.0, k);
+    }
+    costs.calc_diff_terminal(&mut owned, &[0.1; NX], &mut out);
+    check(&costs, &mut owned, &mut out, 1.0, 10);
+    check(&costs, &mut owned, &mut out, 0.5, 11);
+    check(&costs, &mut owned, &mut out, 0.5, 12);
+    costs.running_mut().set_weight("state", 3.0).unwrap();
+    check(&costs, &mut owned, &mut out, 0.5, 20);
+    costs.running_mut().set_active("control", false).unwrap();
+    check(&costs, &mut owned, &mut out, 0.5, 30);
+    check(&costs, &mut owned, &mut out, 0.5, 31);
+    let barrier = QuadraticBarrierActivation::new(DVector::from_element(NU, -0.3), DVector::from_element(NU, 0.2));
+    let layered = ResidualCost::new(Arc::new(ControlResidual::zero(s.clone(), NU)), Arc::new(barrier.unwrap()));
+    costs.running_mut().add("barrier", Arc::new(layered.unwrap()), 2.0).unwrap();
+    let mut owned = costs.create_data();
+    for k in 40..43 {
+        check(&costs, &mut owned, &mut out, 0.5, k);
+    }
+}

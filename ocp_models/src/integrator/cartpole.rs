@@ -132,7 +132,7 @@ impl DifferentialActionModel for CartPole {
         data.ax[(1, 1)] = (n2_th / l - thddot * mu_th) / mu;
         data.ax[(1, 3)] = -2.0 * m2 * c * s * w / mu;
         data.au[(1, 0)] = -c / (l * mu);
-        self.costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
+        self.costs.calc_diff_owned(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
     fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
         data.cost = self.costs.calc_terminal(workspace::<StageCostsData>(&mut data.workspace), x);

@@ -108,7 +108,7 @@ impl DifferentialActionModel for Pendulum {
     }
     fn calc_diff(&self, data: &mut DifferentialData, x: &[f64], u: &[f64]) {
         data.ax[(0, 0)] = -(self.params.gravity / self.params.length) * x[0].cos();
-        self.costs.calc_diff(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
+        self.costs.calc_diff_owned(workspace::<StageCostsData>(&mut data.workspace), x, u, 1.0, &mut data.l);
     }
     fn calc_terminal(&self, data: &mut DifferentialData, x: &[f64]) {
         data.cost = self.costs.calc_terminal(workspace::<StageCostsData>(&mut data.workspace), x);
