@@ -81,7 +81,7 @@ impl CostSum {
         }
         let term = cost.as_diagonal_quadratic().and_then(DiagonalQuadraticTerm::new);
         self.items.push(CostItem { name: name.to_string(), cost, weight, active: true, term });
-        self.update_uses_item_datas();
+        self.items_changed();
         Ok(())
     }
 
@@ -98,13 +98,15 @@ impl CostSum {
             .ok_or_else(|| OcpError::InvalidArgument(format!("the cost sum has no cost named '{name}'")))
     }
 
-    fn update_uses_item_datas(&mut self) {
+    /// After a change of the items or their switches: which items need their datas, and a fresh
+    /// generation.
+    fn items_changed(&mut self) {
         self.uses_item_datas = self.items.iter().any(|i| i.active && i.term.is_none());
         self.generation = fresh_generation();
     }
 
     /// True when every active item is a diagonal quadratic: the Hessian of the sum is then the
-    /// constant `Σ wᵢ diag(wᵢ)` over them.
+    /// constant sum of their `weight · diag(w)`.
     fn hessian_is_constant(&self) -> bool {
         !self.uses_item_datas
     }
@@ -135,7 +137,7 @@ impl CostSum {
     /// Switches item `name` on or off (error if there is no such item).
     pub fn set_active(&mut self, name: &str, active: bool) -> Result<()> {
         self.find(name)?.active = active;
-        self.update_uses_item_datas();
+        self.items_changed();
         Ok(())
     }
 
