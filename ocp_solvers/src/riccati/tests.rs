@@ -227,3 +227,25 @@ fn the_forward_and_gap_steps_equal_their_formulas() {
         assert!((fvf - gap.dot(&(&vxx * &gap))).abs() <= 1e-12 * (1.0 + fvf.abs()));
     }
 }
+
+/// `finite2` on scalars (up to 16 entries) and on registers (beyond): true on finite entries
+/// (±0 included), false with one NaN, +∞ or −∞ at any position of either slice.
+#[test]
+fn finite2_finds_every_non_finite_entry_at_every_length() {
+    for (na, nb) in [(0, 0), (1, 0), (0, 3), (3, 9), (7, 9), (9, 8), (16, 0), (0, 17), (20, 13), (36, 40)] {
+        let a: Vec<f64> = (0..na).map(|i| if i == 0 { -0.0 } else { i as f64 * -1.5e300 }).collect();
+        let b: Vec<f64> = (0..nb).map(|i| i as f64 * 0.25).collect();
+        assert!(super::finite2(&a, &b), "{na} {nb}");
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..na + nb {
+                let (mut a, mut b) = (a.clone(), b.clone());
+                if k < na {
+                    a[k] = bad;
+                } else {
+                    b[k - na] = bad;
+                }
+                assert!(!super::finite2(&a, &b), "{na} {nb} {k} {bad}");
+            }
+        }
+    }
+}

@@ -94,7 +94,22 @@ fn finite_generic<A: Arith>(a: &[f64], b: &[f64]) -> bool {
     }
     sum + tail == 0.0
 }
-dispatch!(finite2, fn(a: &[f64], b: &[f64]) -> bool, finite_generic);
+dispatch!(finite2_wide, fn(a: &[f64], b: &[f64]) -> bool, finite_generic);
+
+/// True when every entry of `a` and `b` is finite: on scalars, inline, up to 16 entries (the
+/// value function of a small knot; a dispatched call costs more there: the sweep's 4 × 2 and
+/// unicycle iterations 0.97× and 0.86–0.97×), on 4-lane registers beyond.
+#[inline]
+pub(crate) fn finite2(a: &[f64], b: &[f64]) -> bool {
+    if a.len() + b.len() <= 16 {
+        let mut z = 0.0;
+        for x in a.iter().chain(b) {
+            z += 0.0 * x;
+        }
+        return z == 0.0;
+    }
+    finite2_wide(a, b)
+}
 
 /// True when every entry of `v` is finite.
 pub(crate) fn finite(v: &[f64]) -> bool {
